@@ -225,7 +225,8 @@ def test_offsets_beyond_the_table_raise_range_error_naming_step_and_time(pair):
 def test_a_capped_iteration_raises_convergence_error_naming_step_and_time(pair):
     sp = SpurPair(pair)
     with pytest.raises(
-        ox.ConvergenceError, match=r"at step \d+ \(t = .* s\).*did not converge in 1"
+        ox.ConvergenceError,
+        match=r"at step \d+ \(t = .* s\).*did not converge in 1.*reduce dt or raise max_iterations",
     ):
         sp.simulate(duration=0.01, max_iterations=1)
     # the predicted start converges in one solve

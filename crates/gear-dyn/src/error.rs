@@ -71,7 +71,7 @@ pub enum DynError {
         hint: &'static str,
     },
     /// A per-step fixed-point iteration that reached its cap.
-    #[error("the fixed-point iteration did not converge in {iterations} iterations: {detail}")]
+    #[error("the fixed-point iteration did not converge in {iterations} iterations: {detail}; reduce dt or raise max_iterations")]
     Convergence { iterations: usize, detail: String },
     /// A failed computation: singular effective matrix, non-finite state, ...
     #[error("{0}")]

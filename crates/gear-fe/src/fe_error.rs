@@ -53,6 +53,13 @@ pub enum FeError {
     /// Writing an output file failed.
     #[error("io: {0}")]
     Io(String),
+    /// A request whose memory estimate exceeds the limit, refused before it starts.
+    #[error("{what} needs about {estimate}, more than the memory limit of {limit} (OXGEAR_MAX_MEMORY, default 3/4 of the physical memory): use a coarser refinement level or fewer detailed teeth, or raise the limit")]
+    MemoryLimit {
+        what: String,
+        estimate: String,
+        limit: String,
+    },
     /// A failure inside the sparse linear algebra (memory, index overflow).
     #[error("linear algebra: {0}")]
     LinearAlgebra(String),

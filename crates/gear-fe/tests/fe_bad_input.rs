@@ -234,3 +234,29 @@ fn meshing_requests_that_cannot_be_met_are_refused() {
         Err(FeError::Mesh(_))
     ));
 }
+
+#[test]
+fn a_factorisation_over_the_memory_limit_is_refused_before_it_starts() {
+    let mesh = plate();
+    let mut cons = Constraints::new();
+    cons.fix_nodes(&left_edge(&mesh));
+    let m = model(mesh, steel(), cons).unwrap();
+    let need = m.factorization_bytes();
+    // The factor holds at least one value per unknown.
+    assert!(
+        need >= 8 * m.n_reduced(),
+        "{need} bytes for {} unknowns",
+        m.n_reduced()
+    );
+    let k = m.assemble().unwrap();
+    match m.clone().with_memory_limit(need - 1).factorize(&k) {
+        Err(FeError::MemoryLimit {
+            what,
+            estimate,
+            limit,
+        }) => assert!(what.contains("unknowns") && !estimate.is_empty() && !limit.is_empty()),
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("factorised beyond the memory limit"),
+    }
+    assert!(m.with_memory_limit(need).factorize(&k).is_ok());
+}

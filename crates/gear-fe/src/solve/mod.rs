@@ -8,6 +8,7 @@
 //!   -> Factorization::{solve, solve_many, compliance}             many right-hand sides
 //! ```
 
+pub mod memory;
 pub mod post;
 
 use std::sync::Arc;
@@ -46,6 +47,8 @@ struct ModelData {
 pub struct Model {
     data: Arc<ModelData>,
     par: Par,
+    /// None: [`memory::memory_limit`] at factorisation time.
+    memory_limit: Option<usize>,
 }
 
 /// Assembled reduced stiffness values (pattern of the model) and the right-hand side
@@ -113,7 +116,14 @@ impl Model {
             // slower than sequential (docs/performance.md). Opt in with
             // `with_parallelism`.
             par: Par::Seq,
+            memory_limit: None,
         })
+    }
+
+    /// Memory limit of the factorisation in bytes (default [`memory::memory_limit`]).
+    pub fn with_memory_limit(mut self, bytes: usize) -> Self {
+        self.memory_limit = Some(bytes);
+        self
     }
 
     /// Parallelism of the factorisation and the solves (default `Par::Seq`).
@@ -165,7 +175,28 @@ impl Model {
         )
     }
 
+    /// Bytes the numeric factorisation needs: the factor and faer's workspace.
+    pub fn factorization_bytes(&self) -> usize {
+        let sym = &self.data.symbolic;
+        let scratch = sym.factorize_numeric_llt_scratch::<f64>(self.par, Default::default());
+        sym.len_val() * std::mem::size_of::<f64>() + scratch.size_bytes()
+    }
+
+    /// Refused up front (before the numeric factorisation) when the factor would not
+    /// fit in [`memory::memory_limit`].
     pub fn factorize(&self, k: &Stiffness) -> FeResult<Factorization> {
+        memory::check(
+            &format!(
+                "the Cholesky factorisation of this model ({} nodes, {} unknowns)",
+                self.data.mesh.nodes.len(),
+                self.data.pattern.n
+            ),
+            self.factorization_bytes(),
+            match self.memory_limit {
+                Some(bytes) => bytes,
+                None => memory::memory_limit()?,
+            },
+        )?;
         let sym = &self.data.symbolic;
         let mut l = Vec::new();
         l.try_reserve_exact(sym.len_val())

@@ -1,0 +1,67 @@
+"""Resource limits (issue 12): an FE factorisation that would not fit in memory is
+refused up front with its estimate and what to change, not after minutes of swapping.
+(The Wigner–Ville and wavelet estimates are tested in test_diag_timefreq.py.)"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+import time
+
+
+def _run(code: str, **env) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)],
+        env={**os.environ, **env},
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+_SOLVE_RING = """
+    import oxgear as ox
+    from oxgear import fe
+    mesh = fe.GearMesh(ox.thesis.ring(), level=3, detail="all")
+    node, normal = mesh.nearest_flank_node(0, "left", ox.thesis.ring().pitch_radius)
+    try:
+        mesh.solve([[node, 100.0 * normal[0], 100.0 * normal[1]]])
+    except ox.ResourceError as e:
+        assert isinstance(e, MemoryError)
+        print("REFUSED", e)
+    except ox.InputError as e:
+        print("INPUT", e)
+    else:
+        print("SOLVED")
+"""
+
+
+def test_a_factorisation_over_the_memory_limit_is_refused_up_front_with_the_estimate():
+    t0 = time.perf_counter()
+    out = _run(_SOLVE_RING, OXGEAR_MAX_MEMORY="16M")
+    elapsed = time.perf_counter() - t0
+    assert out.returncode == 0, out.stderr
+    msg = out.stdout
+    assert msg.startswith("REFUSED"), msg
+    # The message names the request, the estimate, the limit and what to change.
+    assert "Cholesky factorisation" in msg and "nodes" in msg
+    assert "MiB" in msg and "16.00 MiB" in msg and "OXGEAR_MAX_MEMORY" in msg
+    assert "coarser refinement level" in msg
+    # Refused from the symbolic analysis, before any numeric work (a level-3 ring of
+    # 134,640 nodes; meshing and ordering take well under the time of a factorisation).
+    assert elapsed < 60
+
+
+def test_the_same_solve_runs_under_a_sufficient_limit():
+    out = _run(_SOLVE_RING, OXGEAR_MAX_MEMORY="4G")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("SOLVED"), out.stdout
+
+
+def test_a_malformed_memory_limit_is_an_input_error_naming_the_variable():
+    out = _run(_SOLVE_RING, OXGEAR_MAX_MEMORY="lots")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("INPUT"), out.stdout
+    assert "OXGEAR_MAX_MEMORY" in out.stdout and "'lots'" in out.stdout.replace('"', "'")
