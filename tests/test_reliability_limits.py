@@ -4,11 +4,17 @@ refused up front with its estimate and what to change, not after minutes of swap
 
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
 import textwrap
 import time
+import warnings
+
+import pytest
+
+import oxgear as ox
 
 
 def _run(code: str, **env) -> subprocess.CompletedProcess:
@@ -65,3 +71,22 @@ def test_a_malformed_memory_limit_is_an_input_error_naming_the_variable():
     assert out.returncode == 0, out.stderr
     assert out.stdout.startswith("INPUT"), out.stdout
     assert "OXGEAR_MAX_MEMORY" in out.stdout and "'lots'" in out.stdout.replace('"', "'")
+
+
+# A step too coarse for the mesh period: implicit integrators stay stable at any step,
+# so without this check the response would be smooth and silently wrong.
+def test_a_step_too_coarse_for_the_mesh_period_is_refused_with_the_largest_valid_step():
+    sp = ox.dynamics.SpurPair(ox.thesis.spur_pair_type1())
+    f_mesh = sp.steady_speed * sp.pair.driver.teeth / (2 * math.pi)
+    dt_max = 1 / (10 * f_mesh)
+    with pytest.raises(ox.InputError, match=r"dt = .*mesh period.*use dt <= ") as info:
+        sp.simulate(duration=100 * 1.5 * dt_max, dt=1.5 * dt_max)
+    assert f"{dt_max:.3g}" in str(info.value)
+    sp.simulate(duration=100 * 0.9 * dt_max, dt=0.9 * dt_max)  # just fine enough runs
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*Sainsot.*")
+        pm = ox.dynamics.PlanetaryModel.from_set(ox.thesis.planetary_set())
+    f_ring = pm.steady_speed * pm.teeth["ring"] / (2 * math.pi)
+    with pytest.raises(ox.InputError, match=r"dt = .*steady mesh frequency .* Hz"):
+        pm.simulate(duration=40 / (5 * f_ring), dt=1 / (5 * f_ring))

@@ -17,8 +17,9 @@ import numpy as np
 
 from .. import _oxgear
 from .. import _validate as v
-from ..errors import InputError, ResourceError
+from ..errors import InputError
 from ..geometry import Crack, PlanetarySet
+from . import _steps
 from .modes import Modes, solve_modes
 from .planetary import BODIES, CENTRAL, MESHES, LumpedPlanetary, _per_body
 from .planetary_results import PlanetaryResponse
@@ -29,7 +30,6 @@ __all__ = ["PlanetaryModel"]
 
 _SCHEMES = ("newmark", "hht", "generalized_alpha")
 _FRAMES = ("carrier", "nominal")
-_MAX_SAMPLES = 20_000_000
 #: Drive line of thesis Chapter 4 / Appendix C (Chapter 6 prints none).
 DRIVE_LINE = {
     "motor_inertia": 0.07,
@@ -534,24 +534,15 @@ class PlanetaryModel:
         NumericalError
             A carrier straying from the nominal frame, a non-finite state.
         """
-        dt = v.positive("dt", dt)
-        duration = v.positive("duration", duration)
-        n_float = duration / dt
-        n_steps = round(n_float)
-        if n_steps < 1 or abs(n_float - n_steps) > 1e-6 * max(1.0, n_float):
-            raise InputError(
-                f"duration = {duration}: must be a whole number of steps of dt = {dt} "
-                f"(got {n_float:.6f} steps)"
-            )
-        every = v.integer("output_every", output_every, lo=1)
-        v.integer("max_iterations", max_iterations, lo=1, hi=10_000)
         dim = len(self.dof_labels)
-        samples = n_steps // every + 1
-        if samples > _MAX_SAMPLES:
-            gb = samples * (3 * dim + 10 * self.n_planets) * 8 / 1e9
-            raise ResourceError(
-                f"{samples} samples would need about {gb:.1f} GB; raise output_every"
-            )
+        dt, n_steps, every = _steps.plan(
+            duration,
+            dt,
+            output_every,
+            mesh_frequency=_steps.mesh_frequency(lambda: self.steady_speed, self.teeth["ring"]),
+            bytes_per_sample=(3 * dim + 10 * self.n_planets) * 8,
+        )
+        v.integer("max_iterations", max_iterations, lo=1, hi=10_000)
         v.choice("start", start, ("steady", "rest", "state"))
         v.choice("scheme", scheme, _SCHEMES)
         value = {

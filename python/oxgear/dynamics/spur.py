@@ -13,8 +13,9 @@ import numpy as np
 
 from .. import _oxgear
 from .. import _validate as v
-from ..errors import InputError, ResourceError
+from ..errors import InputError
 from ..geometry import GearPair
+from . import _steps
 from .results import DOF, SpurResponse
 from .tables import (
     StiffnessTable,
@@ -26,9 +27,6 @@ from .tables import (
 __all__ = ["SpurPair"]
 
 _SCHEMES = ("newmark", "hht", "generalized_alpha")
-_MAX_SAMPLES = 20_000_000
-#: Steps one simulate() call may take (about 1 h of wall time at 1e-5 s steps).
-_MAX_STEPS = 1e9
 
 
 def _pair_of(name: str, value, positive: bool) -> tuple[float, float]:
@@ -296,29 +294,14 @@ class SpurPair:
         ConvergenceError
             The per-step iteration reached ``max_iterations`` (names step and time).
         """
-        dt = v.positive("dt", dt)
-        duration = v.positive("duration", duration)
-        n_float = duration / dt
-        if n_float > _MAX_STEPS:
-            raise ResourceError(
-                f"duration / dt = {n_float:.3g} steps (duration = {duration} s, dt = {dt} s): "
-                f"more than the {_MAX_STEPS:.0e} steps one call may take; raise dt or split "
-                "the run"
-            )
-        n_steps = round(n_float)
-        if n_steps < 1 or abs(n_float - n_steps) > 1e-6 * max(1.0, n_float):
-            raise InputError(
-                f"duration = {duration}: must be a whole number of steps of dt = {dt} "
-                f"(got {n_float:.6f} steps)"
-            )
-        every = v.integer("output_every", output_every, lo=1)
+        dt, n_steps, every = _steps.plan(
+            duration,
+            dt,
+            output_every,
+            mesh_frequency=_steps.mesh_frequency(lambda: self.steady_speed, self.pair.driver.teeth),
+            bytes_per_sample=260,
+        )
         v.integer("max_iterations", max_iterations, lo=1, hi=10_000)
-        n_samples = n_steps // every + 1
-        if n_samples > _MAX_SAMPLES:
-            raise ResourceError(
-                f"duration / (dt · output_every) = {n_samples} samples would need about "
-                f"{n_samples * 260 / 1e9:.1f} GB; raise output_every"
-            )
         v.choice("start", start, ("steady", "rest", "state"))
         v.choice("scheme", scheme, _SCHEMES)
         value = {

@@ -1,0 +1,71 @@
+"""Checks shared by the time integrators' ``simulate``: the step count, whether the
+step resolves the mesh period, and the memory of the recorded samples — refused up
+front with what to change, before any integration."""
+
+from __future__ import annotations
+
+import math
+
+from .. import _validate as v
+from ..errors import InputError, ResourceError
+
+#: Steps one simulate() call may take (about 1 h of wall time at 1e-5 s steps).
+MAX_STEPS = 1e9
+#: Recorded samples one call may return.
+MAX_SAMPLES = 20_000_000
+#: The mesh stiffness changes stepwise at every change of tooth pairs; an implicit step
+#: is stable at any size but follows that change only with several steps per mesh
+#: period. Ten keeps the period error of average-acceleration Newmark below 0.1 %
+#: (Δ T/T ≈ (ω Δt)²/12 at ω Δt = 2π/10 ... 3 % for the mesh harmonic itself) and
+#: places a few steps on each single-contact zone; coarser steps give a smooth,
+#: silently wrong response.
+MIN_STEPS_PER_MESH_PERIOD = 10
+
+
+def mesh_frequency(steady_speed, teeth: int) -> float:
+    """Mesh frequency (Hz) at the steady speed ``steady_speed()`` (rad/s) of the member
+    with ``teeth`` teeth relative to its mate; NaN (no resolution check) when the load
+    law has no steady speed (a constant load with a start state)."""
+    try:
+        return abs(steady_speed()) * teeth / (2.0 * math.pi)
+    except InputError:
+        return math.nan
+
+
+def plan(
+    duration, dt, output_every, *, mesh_frequency: float, bytes_per_sample: float
+) -> tuple[float, int, int]:
+    """Validated ``(dt, n_steps, output_every)`` of a run of ``duration`` seconds."""
+    dt = v.positive("dt", dt)
+    duration = v.positive("duration", duration)
+    n_float = duration / dt
+    if not n_float <= MAX_STEPS:
+        raise ResourceError(
+            f"duration / dt = {n_float:.3g} steps (duration = {duration} s, dt = {dt} s): "
+            f"more than the {MAX_STEPS:.0e} steps one call may take; raise dt or split "
+            "the run"
+        )
+    n_steps = round(n_float)
+    if n_steps < 1 or abs(n_float - n_steps) > 1e-6 * max(1.0, n_float):
+        raise InputError(
+            f"duration = {duration}: must be a whole number of steps of dt = {dt} "
+            f"(got {n_float:.6f} steps)"
+        )
+    if math.isfinite(mesh_frequency) and mesh_frequency > 0.0:
+        per_period = 1.0 / (mesh_frequency * dt)
+        if per_period < MIN_STEPS_PER_MESH_PERIOD:
+            raise InputError(
+                f"dt = {dt} s: resolves the mesh period ({1.0 / mesh_frequency:.4g} s at the "
+                f"steady mesh frequency {mesh_frequency:.4g} Hz) with {per_period:.3g} "
+                f"steps; at least {MIN_STEPS_PER_MESH_PERIOD} are needed to follow the "
+                f"mesh-stiffness variation: use dt <= "
+                f"{1.0 / (MIN_STEPS_PER_MESH_PERIOD * mesh_frequency):.3g} s"
+            )
+    every = v.integer("output_every", output_every, lo=1)
+    samples = n_steps // every + 1
+    if samples > MAX_SAMPLES:
+        raise ResourceError(
+            f"duration / (dt · output_every) = {samples} samples would need about "
+            f"{samples * bytes_per_sample / 1e9:.1f} GB; raise output_every"
+        )
+    return dt, n_steps, every
