@@ -44,7 +44,7 @@ def _expect_clean(call):
     dz=st.integers(-2, 2),
     n=st.integers(1, 7),
     m=st.sampled_from([2e-3, 5e-3, 10e-3]),
-    ha_ring=st.floats(0.6, 1.1),
+    ha_ring=st.floats(1e-6, 1.1),
 )
 def test_planetary_sets(zs, zp, dz, n, m, ha_ring):
     def build():
@@ -55,8 +55,11 @@ def test_planetary_sets(zs, zp, dz, n, m, ha_ring):
             n_planets=n,
         )
 
-    ps = _expect_clean(build)
-    if ps is None:
+    try:
+        ps = build()
+    except ox.OxgearError as e:
+        # Finite inputs: the message must not report a NaN computed on the way.
+        assert str(e).strip() and "nan" not in str(e).lower(), str(e)
         return
     ph = ps.mesh_phases()
     _finite(ph.sun, ph.ring, ph.ring_sun, list(ps.orders().as_dict().values()))
@@ -261,3 +264,125 @@ def test_non_finite_and_non_positive_scalars_are_refused_everywhere(bad):
     for call in calls:
         with pytest.raises(ox.OxgearError):
             call()
+
+
+# ------------------------------------------------------------------ study files
+def _study_leaves():
+    from oxgear.study.config import SCHEMA
+    from oxgear.study.schema import Table
+
+    def walk(table, prefix):
+        for name, node in table.fields.items():
+            path = f"{prefix}{name}"
+            if isinstance(node, Table):
+                yield from walk(node, path + ".")
+            else:
+                yield path
+
+    return sorted(walk(SCHEMA, ""))
+
+
+_ANY_VALUE = st.one_of(
+    st.integers(-(10**6), 10**6),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=8),
+    st.booleans(),
+    st.lists(st.floats(-1e3, 1e3), max_size=4),
+    st.lists(st.integers(-5, 200), max_size=4),
+    st.dictionaries(st.text(max_size=4), st.integers(), max_size=2),
+)
+
+
+def _plausible(key):
+    """Values of the field's own kind near its default (most validate), or anything."""
+    from oxgear.study.config import SCHEMA
+
+    f = SCHEMA.lookup(key)
+    d = f.default
+    if f.choices:
+        near = st.sampled_from(list(f.choices))
+    elif f.kind == "bool":
+        near = st.booleans()
+    elif f.kind == "int":
+        near = st.integers(-2, 3 * max(abs(d or 1), 1))
+    elif f.kind == "float":
+        near = st.floats(-0.5, 3.0).map(lambda k: k * (d if d else 1.0))
+    elif f.kind in ("float_list", "int_list") and d:
+        near = st.lists(st.sampled_from(list(d)), min_size=0, max_size=len(d) + 1)
+    elif f.kind == "str_list" and f.choices is None and d:
+        near = st.lists(st.sampled_from(list(d)), min_size=0, max_size=len(d))
+    else:
+        near = _ANY_VALUE
+    return st.one_of(near, near, near, _ANY_VALUE)
+
+
+@FUZZ
+@given(
+    data=st.data(),
+    keys=st.lists(st.sampled_from(_study_leaves()), min_size=1, max_size=3, unique=True),
+    stray=st.one_of(st.none(), st.text(min_size=1, max_size=6)),
+)
+def test_study_files(data, keys, stray):
+    """Any values at any study keys (plus perhaps an unknown key): a valid study whose
+    gear set builds, or a StudyConfigError with one line per issue, each naming a key
+    that was changed (or a key whose cross-check the change broke)."""
+    from oxgear.study import StudyConfig
+    from oxgear.study.config import SCHEMA, StudyConfigError
+
+    changes = {k: data.draw(_plausible(k), label=k) for k in keys}
+    overrides = dict(changes)
+    unknown = None
+    if stray is not None:
+        parent = keys[0].rsplit(".", 1)[0]
+        try:
+            SCHEMA.lookup(f"{parent}.{stray}")
+        except KeyError:
+            unknown = f"{parent}.{stray}"
+            overrides[unknown] = 1
+    try:
+        cfg = StudyConfig.default().with_values(overrides)
+    except StudyConfigError as e:
+        assert e.issues and str(e).count("\n") == len(e.issues) - 1
+        for issue in e.issues:
+            assert issue.key and issue.message.strip()
+        if unknown is not None:
+            assert any(i.key == unknown for i in e.issues), f"{unknown} not reported"
+        return
+    except ox.OxgearError as e:  # a cross-field check outside the schema
+        assert str(e).strip()
+        return
+    assert unknown is None, f"unknown key {unknown} accepted"
+    ps = _expect_clean(cfg.planetary_set)
+    if ps is not None:
+        _finite(ps.mesh_phases().sun)
+
+
+# ------------------------------------------------------------------ FE meshes
+@settings(
+    max_examples=max(8, N_FUZZ // 4),
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(
+    teeth=st.integers(-3, 120),
+    m=st.floats(1e-3, 20e-3),
+    internal=st.booleans(),
+    level=st.integers(-1, 4),
+    crack_len=st.one_of(st.none(), st.floats(-1e-3, 3e-2)),
+    crack_angle=st.floats(-10.0, 100.0),
+    pins=st.one_of(st.none(), st.integers(-2, 40)),
+)
+def test_fe_meshes(teeth, m, internal, level, crack_len, crack_angle, pins):
+    """GearMesh over gears, levels, cracks and pin holes: positive-Jacobian meshes with
+    finite nodes, or an oxgear error."""
+    from oxgear import fe
+
+    def build():
+        gear = ox.Gear(teeth, m, internal=internal)
+        crack = None if crack_len is None else ox.Crack(length=crack_len, angle_deg=crack_angle)
+        return fe.GearMesh(gear, level=level, crack=crack, pins=pins if internal else None)
+
+    mesh = _expect_clean(build)
+    if mesh is not None:
+        _finite(mesh.nodes)
+        assert mesh.n_nodes > 0 and mesh.quality()["min_jacobian_ratio"] > 0

@@ -30,7 +30,10 @@ class Issue:
 
     def __str__(self) -> str:
         sep = "" if self.message.startswith((" =", ":")) else ": "
-        return f"{self.key}{sep}{self.message}"
+        # One line per issue: a key with control characters (a stray key in a file)
+        # is quoted with its escapes.
+        key = self.key if self.key.isprintable() else repr(self.key)
+        return f"{key}{sep}{self.message}"
 
 
 @dataclass(frozen=True)

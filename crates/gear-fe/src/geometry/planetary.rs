@@ -141,13 +141,14 @@ impl PlanetarySet {
                 valid: "must be an integer in [1, 64]".into(),
             });
         }
-        let sun_planet = GearPair::new(sun.clone(), planet.clone(), None)?;
+        let sun_planet =
+            GearPair::new(sun.clone(), planet.clone(), None).map_err(in_pair("sun-planet"))?;
         let a = sun_planet.center_distance;
         // Coaxiality: the ring-planet pair must work at the same centre distance.
         let a_rp = GearPair::new(planet.clone(), ring.clone(), None)
-            .map(|p| p.center_distance)
-            .unwrap_or(f64::NAN);
-        let coaxial = (a - a_rp).abs() <= 1e-9 * a; // false for NaN too
+            .map_err(in_pair("ring-planet"))?
+            .center_distance;
+        let coaxial = (a - a_rp).abs() <= 1e-9 * a;
         if !coaxial {
             let (zs, zp, zr) = (sun.teeth(), planet.teeth(), ring.teeth());
             return Err(GeometryError::Assembly(format!(
@@ -157,7 +158,8 @@ impl PlanetarySet {
                 zs + 2 * zp
             )));
         }
-        let planet_ring = GearPair::new(planet.clone(), ring.clone(), Some(a))?;
+        let planet_ring =
+            GearPair::new(planet.clone(), ring.clone(), Some(a)).map_err(in_pair("ring-planet"))?;
         let zsum = (sun.teeth() + ring.teeth()) as f64;
         let angles = match planet_angles {
             None => {
@@ -379,6 +381,32 @@ impl PlanetarySet {
             planet_fault: zr / zp,
             planet_fault_both_flanks: 2.0 * zr / zp,
             ring_fault: n,
+        }
+    }
+}
+
+/// Names the mesh a pair error comes from ("ring-planet pair: contact ratio ...").
+fn in_pair(name: &'static str) -> impl Fn(GeometryError) -> GeometryError {
+    move |e| {
+        let tag = |s: String| format!("{name} pair: {s}");
+        match e {
+            GeometryError::InvalidParameter {
+                param,
+                value,
+                valid,
+            } => GeometryError::InvalidParameter {
+                param,
+                value,
+                valid: tag(valid),
+            },
+            GeometryError::Undercut(s) => GeometryError::Undercut(tag(s)),
+            GeometryError::PointedTip(s) => GeometryError::PointedTip(tag(s)),
+            GeometryError::Interference(s) => GeometryError::Interference(tag(s)),
+            GeometryError::ContactRatio { value, detail } => GeometryError::ContactRatio {
+                value,
+                detail: tag(detail),
+            },
+            GeometryError::Assembly(s) => GeometryError::Assembly(tag(s)),
         }
     }
 }
