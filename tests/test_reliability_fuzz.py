@@ -386,3 +386,45 @@ def test_fe_meshes(teeth, m, internal, level, crack_len, crack_angle, pins):
     if mesh is not None:
         _finite(mesh.nodes)
         assert mesh.n_nodes > 0 and mesh.quality()["min_jacobian_ratio"] > 0
+
+
+# ------------------------------------------------------------------ planetary dynamics
+@settings(
+    max_examples=max(6, N_FUZZ // 6),
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(
+    n=st.sampled_from([2, 3, 4, 5]),
+    tin=st.floats(-50.0, 2000.0),
+    load=st.floats(-0.2, 5.0),
+    crack_len=st.one_of(st.none(), st.floats(1e-4, 2e-2)),
+    where=st.sampled_from(["sun", "planet_sun_side", "planet_ring_side", "ring"]),
+    log_dt=st.floats(-7.0, -3.0),
+    scheme=st.sampled_from(["newmark", "hht", "generalized_alpha"]),
+    start=st.sampled_from(["steady", "rest"]),
+)
+def test_planetary_dynamics(n, tin, load, crack_len, where, log_dt, scheme, start):
+    """Lumped planetary time-domain dynamics over loads, cracks, steps and schemes: a
+    finite response, or an oxgear error (a step too coarse for the mesh period is one)."""
+    import warnings
+
+    def run():
+        ps = ox.thesis.planetary_set(n_planets=n)
+        crack = None if crack_len is None else ox.Crack(length=crack_len, angle_deg=45.0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            pm = ox.dynamics.PlanetaryModel.from_set(
+                ps,
+                input_torque=tin,
+                load_coef=load,
+                crack=crack,
+                crack_location=where if crack else None,
+                positions_per_cycle=90,
+            )
+            dt = 10.0**log_dt
+            return pm.simulate(duration=200 * dt, dt=dt, scheme=scheme, start=start)
+
+    out = _expect_clean(run)
+    if out is not None:
+        _finite(out.displacement, out.velocity)
