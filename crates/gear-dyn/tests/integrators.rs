@@ -593,3 +593,44 @@ fn the_modal_integrator_reproduces_the_dense_one_for_every_scheme() {
         );
     }
 }
+
+#[test]
+fn a_massless_degree_of_freedom_is_refused_before_the_first_step() {
+    let mut sys = Linear {
+        m: DMatrix::from_row_slice(2, 2, &[M, 0.0, 0.0, 0.0]),
+        c: DMatrix::from_row_slice(2, 2, &[C, 0.0, 0.0, 0.0]),
+        k: DMatrix::from_row_slice(2, 2, &[K, 0.0, 0.0, 0.0]),
+        force: forcing,
+        constant: true,
+    };
+    let mut integ = Integrator::new(Settings::new(Scheme::AverageAcceleration, 1e-3), 2).unwrap();
+    let zero = DVector::from_column_slice(&[0.0, 0.0]);
+    let err = integ
+        .initial_state(&mut sys, 0.0, zero.clone(), zero)
+        .err()
+        .expect("a singular mass matrix was accepted");
+    let msg = err.to_string();
+    assert!(matches!(err.root(), DynError::Numerical(_)), "{msg}");
+    assert!(msg.contains("mass matrix is singular") && msg.contains("check the masses"));
+}
+
+#[test]
+fn a_step_that_cannot_give_a_finite_state_names_the_step_and_what_to_check() {
+    // A load that turns non-finite after the start (a failed look-up upstream, say).
+    let mut sys = sdof(M, C, K, |t| if t > 2.5e-3 { f64::NAN } else { forcing(t) });
+    let mut integ = Integrator::new(Settings::new(Scheme::AverageAcceleration, 1e-3), 1).unwrap();
+    let zero = DVector::from_column_slice(&[0.0]);
+    let mut st = integ
+        .initial_state(&mut sys, 0.0, zero.clone(), zero)
+        .unwrap();
+    let err = integ
+        .run(&mut sys, &mut st, 10, |_, _, _| Ok(()))
+        .unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err.root(), DynError::Numerical(_)), "{msg}");
+    assert!(msg.contains("at step 3 (t = 0.003000000 s)"), "{msg}");
+    assert!(
+        msg.contains("non-finite state")
+            && msg.contains("check the masses, the supports and the loads")
+    );
+}

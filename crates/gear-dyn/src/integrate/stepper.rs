@@ -154,7 +154,11 @@ impl Integrator {
         };
         let mut a = -&g;
         if !self.mass.clone().lu().solve_mut(&mut a) {
-            return Err(DynError::Numerical("the mass matrix is singular".into()));
+            return Err(DynError::Numerical(
+                "the mass matrix is singular: every degree of freedom needs a mass (or \
+                 inertia) for the initial accelerations; check the masses"
+                    .into(),
+            ));
         }
         Ok(State {
             t: t0,
@@ -265,7 +269,10 @@ impl Integrator {
             };
             if !solved || !self.rhs.iter().all(|x| x.is_finite()) {
                 return Err(DynError::Numerical(
-                    "the step produced a non-finite state (unstable or singular system)".into(),
+                    "the step produced a non-finite state (singular effective matrix: a degree \
+                     of freedom without mass, damping or stiffness, or non-finite forces); \
+                     check the masses, the supports and the loads"
+                        .into(),
                 ));
             }
             // rhs now holds Δu.
