@@ -605,10 +605,9 @@ fn a_massless_degree_of_freedom_is_refused_before_the_first_step() {
     };
     let mut integ = Integrator::new(Settings::new(Scheme::AverageAcceleration, 1e-3), 2).unwrap();
     let zero = DVector::from_column_slice(&[0.0, 0.0]);
-    let err = integ
-        .initial_state(&mut sys, 0.0, zero.clone(), zero)
-        .err()
-        .expect("a singular mass matrix was accepted");
+    let Err(err) = integ.initial_state(&mut sys, 0.0, zero.clone(), zero) else {
+        panic!("a singular mass matrix was accepted");
+    };
     let msg = err.to_string();
     assert!(matches!(err.root(), DynError::Numerical(_)), "{msg}");
     assert!(msg.contains("mass matrix is singular") && msg.contains("check the masses"));
