@@ -317,7 +317,7 @@ def fe_model(
     meshed, factorised and solved for unit flank loads once, able to compute any of
     ``angles`` (rad from the pitch point) at any torque and, for the same gears, any
     centre distance. ``accuracy`` picks the mesh level and strips ("fast": level 3,
-    "default": level 4, "fine": level 8; see docs/validation.md for their errors);
+    "default": level 5, "fine": level 8; see docs/validation.md for their errors);
     ``level`` overrides the mesh level (1-8), ``strips`` the (coarse, fine) strip
     counts per contact zone, ``matching`` the (depth in element sizes, cap in tooth
     thicknesses) of the near-field matching points."""
@@ -383,7 +383,7 @@ def _from_fe_dict(pair, d, torque, cycles, driver_crack, driven_crack, meta) -> 
             "face_width": [pair.driver.face_width, pair.driven.face_width],
             "linear_in_torque": False,
             "closing_rotation": d["closing_rotation"].tolist(),
-            "strips": d["strips"].tolist(),
+            "strips_per_position": d["strips"].tolist(),
             "seconds_sweep": d["seconds"],
             "warnings": warn,
         },
@@ -409,17 +409,24 @@ def _fe(
     model = fe_model(
         pair, angles, driver_crack, driven_crack, accuracy, level, support, strips, matching
     )
-    d = model.sweep(pair._core, torque, angles, _progress_callback(progress))
+    res = _fe_sweep(model, pair, torque, angles, cycles, driver_crack, driven_crack, progress)
+    res.meta.update(accuracy=accuracy, support=_support_args(pair, support)[0])
+    return res
+
+
+def _fe_sweep(model, pair, torque, angles, cycles, driver_crack, driven_crack, progress):
+    """One sweep of an FE model (see :func:`fe_model`) as a MeshStiffness."""
+    d = model.sweep(pair._core, torque, np.ascontiguousarray(angles), _progress_callback(progress))
     stats = model.stats()
     meta = {
         "model": "FE contact: whole plane-stress bodies (Q8), one factorisation per body, "
         "influence coefficients of the loaded flanks, Flamant near field matched below the "
         "surface, frictionless contact on the exact profiles with the driver hub rotation",
-        "accuracy": accuracy,
         "level": stats["level"],
+        "strips": list(stats["strips"]),
+        "matching": list(stats["matching"]),
         "bodies": {k: stats[k] for k in ("driver", "driven")},
         "seconds_build": stats["seconds_build"],
-        "support": _support_args(pair, support)[0],
     }
     return _from_fe_dict(pair, d, torque, cycles, driver_crack, driven_crack, meta)
 

@@ -28,6 +28,7 @@ fn main() {
         .get(5)
         .map(|s| s.parse::<f64>().unwrap() * 1e-3)
         .unwrap_or(17e-3);
+    let dd: f64 = std::env::var("DD").map(|v| v.parse::<f64>().unwrap() * 1e-3).unwrap_or(0.0);
     let (pair, e, support) = match which {
         "rp" => (
             GearPair::new(
@@ -43,7 +44,7 @@ fn main() {
             GearPair::new(
                 gear(23, 6e-3, false, width),
                 gear(23, 6e-3, false, width),
-                None,
+                Some(0.138 + dd),
             )
             .unwrap(),
             69e9,

@@ -398,43 +398,79 @@ def mesh_stiffness_table(
     pair: GearPair,
     offsets=None,
     method: str = "analytic",
-    positions_per_cycle: int = 360,
+    positions_per_cycle: int | None = None,
     driver_crack: Crack | None = None,
     driven_crack: Crack | None = None,
     torque: float = 100.0,
     interpolation: str = "pchip",
     extrapolate: str = "error",
+    **options,
 ) -> StiffnessTable:
     """K(θ, Δd) from :func:`oxgear.mesh_stiffness` of the pair at each centre distance
     d0 + Δd (thesis §4.3's procedure with the chosen method): one mesh cycle, or a
     whole pinion revolution when a tooth is cracked.
 
+    ``positions_per_cycle`` defaults to 360 for the analytic method and 36 for
+    ``method="fe"`` (the thesis's 5° steps of the 23-tooth pinion are 15.7 per cycle).
+    For ``method="fe"`` the two gear bodies are meshed, factorised and solved for their
+    influence coefficients once and reused at every centre distance (only the
+    placement changes); the backlash each offset opens is closed by the rigid rotation
+    of the pinion before the load is applied, as in the thesis. ``options`` go to the
+    FE method (``accuracy``, ``level``, ``progress``, see
+    :func:`oxgear.stiffness.fe_model`).
+
     ``interpolation`` defaults to "pchip": the analytic method's handovers are jumps
     (no load-extended contact), where a spline through the samples would ring.
     """
-    from ..stiffness import mesh_stiffness
+    from ..stiffness import _fe_sweep, fe_model, mesh_stiffness
 
     pair_geometry_args(pair)  # an external pair
+    v.choice("method", method, ("analytic", "fe"))
     offsets = (
         np.linspace(0.0, 2e-3, 21)
         if offsets is None
         else v.finite_array("offsets", offsets, ndim=1)
     )
-    n = v.integer("positions_per_cycle", positions_per_cycle, lo=8, hi=100_000)
+    default_n = 36 if method == "fe" else 360
+    n = v.integer(
+        "positions_per_cycle",
+        default_n if positions_per_cycle is None else positions_per_cycle,
+        lo=8,
+        hi=100_000,
+    )
     cycles = pair.driver.teeth if (driver_crack or driven_crack) else 1
     d0 = design_center_distance(pair)
-    curves = [
-        mesh_stiffness(
-            GearPair(pair.driver, pair.driven, center_distance=d0 + float(dd)),
-            torque=torque,
-            positions=n * cycles,
-            cycles=cycles,
-            driver_crack=driver_crack,
-            driven_crack=driven_crack,
-            method=method,
+    pairs = [GearPair(pair.driver, pair.driven, center_distance=d0 + float(dd)) for dd in offsets]
+    if method == "fe":
+        torque = v.positive("torque", torque)
+        angles = (cycles * pair.mesh_cycle) * np.arange(n * cycles) / (n * cycles)
+        fe_opts = {k: options.pop(k) for k in ("accuracy", "level") if k in options}
+        progress = options.pop("progress", None)
+        if options:
+            raise InputError(f"{', '.join(sorted(options))}: not options of the FE table")
+        # The model is built for the smallest centre distance, whose path of contact
+        # is the longest and needs every tooth the others need.
+        model = fe_model(
+            pairs[int(np.argmin(offsets))], angles, driver_crack, driven_crack, **fe_opts
         )
-        for dd in offsets
-    ]
+        curves = [
+            _fe_sweep(model, p, torque, angles, cycles, driver_crack, driven_crack, progress)
+            for p in pairs
+        ]
+    else:
+        curves = [
+            mesh_stiffness(
+                p,
+                torque=torque,
+                positions=n * cycles,
+                cycles=cycles,
+                driver_crack=driver_crack,
+                driven_crack=driven_crack,
+                method=method,
+                **options,
+            )
+            for p in pairs
+        ]
     table = StiffnessTable.from_curves(
         curves, offsets, pair, period=cycles * pair.mesh_cycle, interpolation=interpolation
     )
@@ -446,4 +482,6 @@ def mesh_stiffness_table(
         driver_crack=None if driver_crack is None else dataclasses.asdict(driver_crack),
         driven_crack=None if driven_crack is None else dataclasses.asdict(driven_crack),
     )
+    if method == "fe":
+        meta.update(fe={k: curves[0].meta[k] for k in ("level", "bodies")})
     return dataclasses.replace(table, meta=meta, extrapolate=extrapolate)

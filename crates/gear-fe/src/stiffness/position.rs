@@ -12,7 +12,7 @@ use crate::fe_error::{FeError, FeResult};
 use crate::geometry::Vec2;
 
 use super::body::GearBody;
-use super::zones::{feasible_range, line_points, make_strips, zone_extent, Matching, Strip, Zone};
+use super::zones::{line_points, make_strips, usable_points, zone_extent, Matching, Strip, Zone};
 
 /// Discretisation of the contact problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,9 +28,11 @@ pub struct StripSettings {
 
 impl Default for StripSettings {
     fn default() -> Self {
+        // The stiffness changes by < 1e-4 from (12, 16) to (48, 64) strips
+        // (docs/validation.md): the fine strips resolve the patch with 12-25 strips.
         Self {
-            coarse: 24,
-            fine: 32,
+            coarse: 16,
+            fine: 24,
             matching: Matching {
                 depth_factor: 2.5,
                 thickness_factor: 0.3,
@@ -87,6 +89,9 @@ struct Grid {
     hi: f64,
     n: usize,
     coarse: bool,
+    /// Refinements made only to tighten a grid much wider than its patch: capped, so
+    /// that a patch whose extent flips by a strip between grids cannot cycle.
+    shrinks: u32,
 }
 
 /// Solves one position. `zones` are the candidate tooth pairs (with valid closest
@@ -122,14 +127,6 @@ pub fn solve_position(
     // Candidate range of every zone: where its rigid gap, less the closing rotation,
     // stays below the approach estimate.
     let offset: Vec<f64> = zones.iter().map(|z| z.gap - z.lever * closing).collect();
-    let feasible: Vec<(f64, f64)> = zones
-        .iter()
-        .map(|z| {
-            let (a, b) = feasible_range(z, bodies, max_half);
-            // Keep strip edges strictly inside.
-            (a * (1.0 - 1e-9), b * (1.0 - 1e-9))
-        })
-        .collect();
     let ranges: Vec<(f64, f64)> = zones
         .iter()
         .zip(&offset)
@@ -151,6 +148,7 @@ pub fn solve_position(
             hi,
             n: settings.coarse,
             coarse: true,
+            shrinks: 0,
         })
         .collect();
     let fine_w_min = 1e-6 * m;
@@ -204,6 +202,7 @@ pub fn solve_position(
                         hi: ranges[zi].1,
                         n: settings.coarse,
                         coarse: true,
+                        shrinks: g.shrinks,
                     };
                     changed = true;
                 }
@@ -212,9 +211,11 @@ pub fn solve_position(
             let (a, b) = (idx[0], *idx.last().unwrap());
             let (ta, tb) = (strips[a].tau - 0.5 * w, strips[b].tau + 0.5 * w);
             let patch = tb - ta;
-            let (f_lo, f_hi) = feasible[zi];
-            let at_lo = a == r.start && g.lo > f_lo + 1e-12 * m;
-            let at_hi = b == r.end - 1 && g.hi < f_hi - 1e-12 * m;
+            // A patch that reaches the last strip of its grid grows only where a strip
+            // beyond it can exist.
+            let z = &zones[zi];
+            let at_lo = a == r.start && usable_points(z, bodies, strips[a].tau - w).is_some();
+            let at_hi = b == r.end - 1 && usable_points(z, bodies, strips[b].tau + w).is_some();
             let margin = (0.2 * patch).max(0.5 * w);
             let mut lo = ta - margin;
             let mut hi = tb + margin;
@@ -224,16 +225,15 @@ pub fn solve_position(
             if at_hi {
                 hi = g.hi + patch.max(2.0 * w);
             }
-            lo = lo.max(f_lo);
-            hi = hi.min(f_hi);
-            let refine = g.coarse || at_lo || at_hi || patch < 0.45 * (g.hi - g.lo);
+            let shrink = !g.coarse && !at_lo && !at_hi && patch < 0.45 * (g.hi - g.lo);
+            let refine = g.coarse || at_lo || at_hi || (shrink && g.shrinks < 2);
             if std::env::var_os("OXGEAR_CONTACT_DEBUG").is_some() {
                 eprintln!(
-                    "{where_} round {round}: zone {} grid [{:.4e}, {:.4e}] n {} ({} strips) coarse {} loaded [{:.4e}, {:.4e}] at_lo {at_lo} at_hi {at_hi} feasible [{f_lo:.4e}, {f_hi:.4e}] -> refine {refine} new [{lo:.4e}, {hi:.4e}] phi {:.6e}",
+                    "{where_} round {round}: zone {} grid [{:.4e}, {:.4e}] n {} ({} strips) coarse {} loaded [{:.4e}, {:.4e}] at_lo {at_lo} at_hi {at_hi} -> refine {refine} new [{lo:.4e}, {hi:.4e}] phi {:.6e}",
                     zones[zi].k, g.lo, g.hi, g.n, r.len(), g.coarse, ta, tb, sol.rigid[0]
                 );
             }
-            if refine {
+            if refine && hi > lo {
                 if hi - lo < settings.fine as f64 * fine_w_min {
                     let c = 0.5 * (lo + hi);
                     lo = c - 0.5 * settings.fine as f64 * fine_w_min;
@@ -244,6 +244,7 @@ pub fn solve_position(
                     hi,
                     n: settings.fine,
                     coarse: false,
+                    shrinks: g.shrinks + u32::from(shrink),
                 };
                 changed = true;
             }
@@ -336,7 +337,11 @@ pub fn solve_position(
         let mut crack_min_opening = [f64::NAN; 2];
         for (b, body) in bodies.iter().enumerate() {
             let loads: Vec<StripLoad> = strips.iter().map(|s| s.loads[b]).collect();
-            if let Some(op) = body.crack_openings(&loads, &sol.force)? {
+            // The strip loads are unit forces along n on both bodies (the compliance is
+            // the same either way); the driver is really pushed along -n.
+            let sign = if b == 0 { -1.0 } else { 1.0 };
+            let forces: Vec<f64> = sol.force.iter().map(|f| sign * f).collect();
+            if let Some(op) = body.crack_openings(&loads, &forces)? {
                 crack_min_opening[b] = op.iter().copied().fold(f64::INFINITY, f64::min);
             }
         }

@@ -57,14 +57,14 @@ impl Accuracy {
         let d = StripSettings::default();
         match self {
             Self::Fast => StripSettings {
-                coarse: 16,
-                fine: 20,
+                coarse: 12,
+                fine: 16,
                 ..d
             },
             Self::Default => d,
             Self::Fine => StripSettings {
-                coarse: 32,
-                fine: 48,
+                coarse: 24,
+                fine: 32,
                 ..d
             },
         }

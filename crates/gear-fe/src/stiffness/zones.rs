@@ -236,39 +236,6 @@ pub fn usable_points(z: &Zone, bodies: [&GearBody; 2], tau: f64) -> Option<(Vec2
     Some((p1, p2, g))
 }
 
-/// The contiguous range of tau around the closest approach where strip lines meet both
-/// outlines on their loaded parts (beyond it, e.g. past a tip corner, no surface faces
-/// the other tooth, or the profile is outside the active part the bodies prepared).
-pub fn feasible_range(z: &Zone, bodies: [&GearBody; 2], max_half: f64) -> (f64, f64) {
-    let ok = |tau: f64| usable_points(z, bodies, tau).is_some();
-    let side = |s: f64| -> f64 {
-        let (mut lo, mut hi) = (0.0, max_half);
-        // First failure by growing steps from a small one, then bisection.
-        let mut step = 1e-4 * max_half;
-        if ok(s * max_half) && (1..=64).all(|i| ok(s * max_half * i as f64 / 64.0)) {
-            return max_half;
-        }
-        while step < max_half {
-            if !ok(s * step) {
-                hi = step;
-                break;
-            }
-            lo = step;
-            step *= 1.25;
-        }
-        for _ in 0..40 {
-            let m = 0.5 * (lo + hi);
-            if ok(s * m) {
-                lo = m;
-            } else {
-                hi = m;
-            }
-        }
-        lo
-    };
-    (-side(-1.0), side(1.0))
-}
-
 /// The range of tau around the closest approach where the rigid gap exceeds its
 /// minimum by at most `g_lim` (and the strip lines meet both outlines).
 pub fn zone_extent(z: &Zone, bodies: [&GearBody; 2], g_lim: f64, max_half: f64) -> (f64, f64) {
