@@ -4,7 +4,7 @@ The public names below are a stable contract (see docs/architecture.md); the num
 run in the Rust engine ``oxgear._oxgear``.
 """
 
-from . import diagnostics, dynamics, errors, fe, thesis
+from . import diagnostics, dynamics, errors, fe, predictive, thesis
 from ._oxgear import __version__
 from .errors import (
     AssemblyError,
@@ -41,6 +41,11 @@ from . import iso6336
 from .errors import MethodNotImplementedError
 from .stiffness import MeshStiffness, mesh_stiffness
 
+# isort: split
+# Study runner (issue 11): studies, reports and sweeps on any Executor.
+from . import study
+from .study import sweep
+
 __all__ = [
     "STEEL",
     "AssemblyError",
@@ -71,6 +76,8 @@ __all__ = [
     "dynamics",
     "errors",
     "fe",
+    "predictive",
     "thesis",
 ]
 __all__ += ["MeshStiffness", "MethodNotImplementedError", "iso6336", "mesh_stiffness"]
+__all__ += ["study", "sweep"]

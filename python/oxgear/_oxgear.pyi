@@ -220,6 +220,64 @@ class SpurModel:
         v0: list[float] | None = None,
     ) -> dict[str, Any]: ...
 
+# -- planetary drive line (crates/oxgear-py/src/planetary_model.rs) ----------------------
+
+class PlanetaryModel:
+    def __init__(
+        self,
+        planet_angles: list[float],
+        mass: list[float],
+        inertia_over_r2: list[float],
+        base_radius: list[float],
+        bearing_stiffness: list[float],
+        torsional_stiffness: list[float],
+        pressure_angle: list[float],
+        teeth: tuple[int, int, int],
+        ring_sun_phase: float,
+        drive: list[float],
+        bearing_damping: list[float],
+        torsional_damping: list[float],
+        mesh_damping_ratio: float,
+        input_torque: float,
+        load_kind: str,
+        load_value: float,
+        load_table: tuple[list[float], list[float]] | None,
+        sun_curves: list[StiffnessTable],
+        ring_curves: list[StiffnessTable],
+        frame: str,
+        frame_speed: float | None,
+        tooth_separation: bool,
+        angle_tol: float,
+        max_frame_deviation: float,
+        dense_solver: bool,
+    ) -> None: ...
+    @property
+    def dof_labels(self) -> list[str]: ...
+    @property
+    def rigid_rotation(self) -> npt.NDArray[np.float64]: ...
+    def steady_speed(self) -> float: ...
+    def steady_state(self, angle: float) -> dict[str, Any]: ...
+    def static_equilibrium(self, angle: float, torque: float) -> dict[str, Any]: ...
+    def modal_matrices(self) -> dict[str, npt.NDArray[np.float64]]: ...
+    def mass_matrix(self) -> npt.NDArray[np.float64]: ...
+    def operators(
+        self, t: float, u: npt.NDArray[np.float64], v: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def mesh_stiffness_at(self, theta: list[float]) -> npt.NDArray[np.float64]: ...
+    def simulate(
+        self,
+        n_steps: int,
+        dt: float,
+        scheme_name: str,
+        scheme_value: float,
+        max_iterations: int,
+        output_every: int,
+        start: str,
+        angle: float,
+        u0: list[float] | None = None,
+        v0: list[float] | None = None,
+    ) -> dict[str, Any]: ...
+
 # FE core (issue 3)
 class GearMesh:
     def __init__(
@@ -294,3 +352,62 @@ def write_mesh_vtu(
     displacement: npt.NDArray[np.float64] | None = None,
     von_mises: npt.NDArray[np.float64] | None = None,
 ) -> None: ...
+
+# -- flexible ring (issue 9) ------------------------------------------------------------
+
+class RingModel:
+    def __init__(
+        self,
+        inner_radius: float,
+        outer_radius: float,
+        face_width: float,
+        youngs_modulus: float,
+        density: float,
+        elements: int,
+        support_kind: str,
+        radial: float,
+        tangential: float,
+        pin_angles: list[float],
+        pin_stiffness: float | None,
+        first_node_angle: float,
+    ) -> None: ...
+    @property
+    def dim(self) -> int: ...
+    @property
+    def reduced_dim(self) -> int: ...
+    @property
+    def unrestrained_motions(self) -> int: ...
+    @property
+    def section(self) -> tuple[float, float, float, float, float]: ...
+    @property
+    def node_angles(self) -> npt.NDArray[np.float64]: ...
+    def modes(self) -> dict[str, Any]: ...
+    def matrices(self) -> dict[str, Any]: ...
+    def load_vector(
+        self, angles: list[float], tangential: list[float], radial: list[float]
+    ) -> npt.NDArray[np.float64]: ...
+    def static_displacement(
+        self, angles: list[float], tangential: list[float], radial: list[float]
+    ) -> npt.NDArray[np.float64]: ...
+    def sensor_weights(
+        self, angle: float, radius: float, quantity_name: str
+    ) -> tuple[list[int], list[float], int]: ...
+    def simulate(
+        self,
+        t0: float,
+        dt: float,
+        positions: npt.NDArray[np.float64],
+        forces: npt.NDArray[np.float64],
+        pressure_angle: float,
+        sensors: list[tuple[float, float, str]],
+        scheme_name: str,
+        scheme_value: float,
+        alpha: float,
+        beta: float,
+        start: str,
+        output_every: int,
+    ) -> dict[str, Any]: ...
+
+def rayleigh_from_ratios(
+    zeta1: float, omega1: float, zeta2: float, omega2: float
+) -> tuple[float, float]: ...

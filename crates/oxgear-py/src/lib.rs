@@ -7,6 +7,8 @@ mod errors;
 mod fe;
 mod geometry;
 mod planetary;
+mod planetary_model;
+mod ring;
 mod stiffness;
 
 use pyo3::prelude::*;
@@ -32,6 +34,12 @@ mod _oxgear {
 
     #[pymodule_export]
     use super::contact::PyFePairModel;
+
+    #[pymodule_export]
+    use super::planetary_model::PyPlanetaryModel;
+
+    #[pymodule_export]
+    use super::ring::{rayleigh_from_ratios, PyRingModel};
 
     /// Version of the engine crate.
     #[allow(non_upper_case_globals)]

@@ -28,12 +28,17 @@ class Modes(Result):
     multiplicity N - 3), or "mixed" when none of these holds exactly (unequally
     spaced planets, for instance). ``multiplicity`` is the number of modes sharing
     the frequency.
+
+    The ring model (:class:`oxgear.dynamics.RingModel`) uses its own kinds ("rigid",
+    "flexural", "extensional", "support") and fills ``wave_numbers``, the dominant
+    circumferential harmonic of each mode (None for the lumped model).
     """
 
     SCHEMA = {
         "frequencies_hz": (("mode",), "Hz", "natural frequency"),
         "shapes": (("dof", "mode"), "1", "mass-normalised mode shape (real part)"),
         "multiplicity": (("mode",), "1", "number of modes at this frequency"),
+        "wave_numbers": (("mode",), "1", "dominant circumferential harmonic (ring)"),
     }
     frequencies_hz: np.ndarray
     shapes: np.ndarray
@@ -41,6 +46,7 @@ class Modes(Result):
     kinds: list = field(default_factory=list)
     dof_labels: list = field(default_factory=list)
     carrier_speed: float = 0.0
+    wave_numbers: np.ndarray | None = None
 
     def count(self, kind: str) -> int:
         return sum(k == kind for k in self.kinds)
@@ -61,6 +67,7 @@ class Modes(Result):
         if ax is None:
             _, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")
         colors = {"rotational": "C0", "translational": "C1", "planet": "C2", "mixed": "C3"}
+        colors |= {"rigid": "C4", "flexural": "C5", "extensional": "C6", "support": "C7"}
         for kind, c in colors.items():
             idx = [i for i, k in enumerate(self.kinds) if k == kind]
             if idx:
@@ -80,10 +87,12 @@ class Modes(Result):
 
 
 def _energy_groups(shape_abs2: np.ndarray, mass: np.ndarray, n_planets: int):
+    # DOFs after the planets (a drive line's motor and load) rotate with the central
+    # members.
     e = mass * shape_abs2
     total = e.sum()
     central_trans = e[[0, 1, 3, 4, 6, 7]].sum() / total
-    central_rot = e[[2, 5, 8]].sum() / total
+    central_rot = (e[[2, 5, 8]].sum() + e[9 + 3 * n_planets :].sum()) / total
     return central_trans, central_rot
 
 
@@ -92,7 +101,7 @@ def _classify(shape: np.ndarray, mass: np.ndarray, n_planets: int) -> str:
     ct, cr = _energy_groups(a2, mass, n_planets)
     if ct + cr < CLASSIFY_TOL:
         return "planet"
-    planets = shape[9:].reshape(n_planets, 3)
+    planets = shape[9 : 9 + 3 * n_planets].reshape(n_planets, 3)
     scale = np.abs(planets).max() or 1.0
     identical = np.abs(planets - planets[0]).max() < math.sqrt(CLASSIFY_TOL) * scale
     if ct < CLASSIFY_TOL and identical:
@@ -123,16 +132,29 @@ def solve_modes(
     n_planets: int,
     labels: list[str],
     carrier_speed: float = 0.0,
+    extra_rotations: int = 0,
 ) -> Modes:
     """Modes of M q'' + W G q' + (K - W^2 K_W) q = 0 (W the carrier speed, rad/s).
 
     W = 0: the symmetric generalised eigenproblem. W != 0: the gyroscopic system in
     state space; frequencies are the positive imaginary parts of the eigenvalues.
+    ``extra_rotations`` DOFs after the planets (a drive line's motor and load) are
+    classified with the central members' rotations.
     """
+    if len(mass) != 3 * (n_planets + 3) + extra_rotations:
+        raise InputError(
+            f"{len(mass)} DOFs for {n_planets} planets and {extra_rotations} extra rotations"
+        )
     w = float(carrier_speed)
     k = stiffness - w * w * centripetal
     if w == 0.0:
-        lam, vec = scipy.linalg.eigh(k, np.diag(mass))
+        try:
+            lam, vec = scipy.linalg.eigh(k, np.diag(mass))
+        except np.linalg.LinAlgError as e:
+            raise NumericalError(
+                f"modal analysis failed ({e}); check for masses or "
+                "stiffnesses many orders of magnitude apart"
+            ) from None
         freqs = np.sqrt(np.clip(lam, 0.0, None)) / (2 * math.pi)
         # Eigenvalues a round-off below zero are rigid-body modes.
         freqs[lam < 0] = 0.0
@@ -142,7 +164,10 @@ def solve_modes(
         # centripetal term -W^2 m (zeta^2 + eta^2) charges the planets' tangential
         # drift with the carrier, which is only a second-order (rotation) effect, and
         # turns the zero mode into a spurious divergence. Refuse instead of guessing.
-        lam0 = scipy.linalg.eigvalsh(stiffness, np.diag(mass))
+        try:
+            lam0 = scipy.linalg.eigvalsh(stiffness, np.diag(mass))
+        except np.linalg.LinAlgError as e:
+            raise NumericalError(f"modal analysis failed ({e})") from None
         if lam0[0] < 1e-9 * lam0[-1]:
             raise InputError(
                 f"carrier_speed = {w}: the model has a rigid-body rotation, which the "
@@ -155,7 +180,10 @@ def solve_modes(
         a[:n, n:] = np.eye(n)
         a[n:, :n] = -minv[:, None] * k
         a[n:, n:] = -w * minv[:, None] * gyroscopic
-        lam, vec = scipy.linalg.eig(a)
+        try:
+            lam, vec = scipy.linalg.eig(a)
+        except np.linalg.LinAlgError as e:
+            raise NumericalError(f"gyroscopic modal analysis failed ({e})") from None
         # Each vibration mode gives a conjugate pair +-i w; a rigid-body mode gives a
         # defective double zero, which round-off splits by ~sqrt(eps)|A|: keep the
         # positive imaginary parts and one zero per pair of near-zero eigenvalues.
@@ -171,6 +199,12 @@ def solve_modes(
         lam, vec = lam[idx], vec[:n, idx]
         freqs = np.where(np.abs(lam) < tol, 0.0, lam.imag) / (2 * math.pi)
         shapes = vec / np.sqrt((mass[:, None] * np.abs(vec) ** 2).sum(axis=0))
+    if not (np.all(np.isfinite(freqs)) and np.all(np.isfinite(shapes))):
+        raise NumericalError(
+            "the eigenproblem is too ill-conditioned to solve (mass ratio "
+            f"{mass.max() / mass.min():.3g}, stiffness scale {np.abs(stiffness).max():.3g}): "
+            "check the masses and stiffnesses for values many orders of magnitude apart"
+        )
     order = np.argsort(freqs)
     freqs, shapes = freqs[order], shapes[:, order]
     kinds = [_classify(shapes[:, i], mass, n_planets) for i in range(shapes.shape[1])]

@@ -9,8 +9,10 @@
 use nalgebra::linalg::LU;
 use nalgebra::{DMatrix, DVector, Dyn};
 
+use super::lowrank::LowRankTerms;
 use super::scheme::{Coefficients, Scheme};
 use super::system::{DynamicSystem, Iterate, Operators};
+use super::woodbury::Woodbury;
 use crate::error::{positive, DynError, Result};
 
 /// Integration settings.
@@ -55,13 +57,15 @@ pub struct StepInfo {
 }
 
 /// The integrator with its work buffers (no allocation per step for constant
-/// matrices; one LU per iterate otherwise).
+/// matrices; one LU per iterate for dense ones; an r × r solve per iterate for
+/// low-rank ones).
 pub struct Integrator {
     settings: Settings,
     c: Coefficients,
     ops: Operators,
     mass: DMatrix<f64>,
     lu: Option<LU<f64, Dyn, Dyn>>,
+    woodbury: Option<Woodbury>,
     rhs: DVector<f64>,
     tmp: DVector<f64>,
     a_hat: DVector<f64>,
@@ -90,6 +94,7 @@ impl Integrator {
             ops: Operators::zeros(dim),
             mass: DMatrix::zeros(dim, dim),
             lu: None,
+            woodbury: None,
             rhs: z(),
             tmp: z(),
             a_hat: z(),
@@ -132,9 +137,21 @@ impl Integrator {
             ));
         }
         self.lu = None;
+        self.woodbury = None;
         self.mass.copy_from(sys.mass());
-        sys.evaluate(t0, Iterate { u: &u0, v: &v0 }, &mut self.ops, true)?;
-        let g = &self.ops.k * &u0 + &self.ops.c * &v0 - &self.ops.f;
+        // A low-rank model's dense K and C are never formed (see `low_rank`).
+        let dense = sys.low_rank().is_none();
+        sys.evaluate(t0, Iterate { u: &u0, v: &v0 }, &mut self.ops, dense)?;
+        let g = match sys.low_rank() {
+            Some(lr) => {
+                let mut r = DVector::zeros(n);
+                self.ensure_woodbury(&lr)?;
+                let wb = self.woodbury.as_ref().expect("built above");
+                wb.residual(&lr, &self.ops.f, &u0, &v0, &mut r);
+                -r
+            }
+            None => &self.ops.k * &u0 + &self.ops.c * &v0 - &self.ops.f,
+        };
         let mut a = -&g;
         if !self.mass.clone().lu().solve_mut(&mut a) {
             return Err(DynError::Numerical("the mass matrix is singular".into()));
@@ -187,11 +204,11 @@ impl Integrator {
         self.v_it.copy_from(&self.v_hat);
         self.v_it.axpy(a1, &self.tmp, 1.0);
 
-        let mass = &self.mass;
+        let low_rank = sys.low_rank().is_some();
         let mut iterations = 0;
         loop {
             iterations += 1;
-            let need_matrices = !constant || self.lu.is_none();
+            let need_matrices = !low_rank && (!constant || self.lu.is_none());
             sys.evaluate(
                 t_new,
                 Iterate {
@@ -204,7 +221,7 @@ impl Integrator {
             if need_matrices {
                 let mut keff: DMatrix<f64> = &self.ops.c * (a1 * (1.0 - alpha_f));
                 keff += &self.ops.k * (1.0 - alpha_f);
-                keff += mass * ((1.0 - alpha_m) * a0);
+                keff += &self.mass * ((1.0 - alpha_m) * a0);
                 let lu = keff.lu();
                 if !lu.is_invertible() {
                     return Err(DynError::Numerical(
@@ -217,16 +234,36 @@ impl Integrator {
             self.tmp.copy_from(&self.a_hat);
             self.tmp *= 1.0 - alpha_m;
             self.tmp.axpy(alpha_m, &state.a, 1.0);
-            self.rhs.gemv(-1.0, mass, &self.tmp, 0.0);
-            self.tmp.copy_from(&self.ops.f);
-            self.tmp.gemv(-1.0, &self.ops.k, &state.u, 1.0);
-            self.tmp.gemv(-1.0, &self.ops.c, &self.v_hat, 1.0);
+            self.rhs.gemv(-1.0, &self.mass, &self.tmp, 0.0);
+            let lr = sys.low_rank();
+            match &lr {
+                Some(lr) => {
+                    self.ensure_woodbury(lr)?;
+                    let wb = self.woodbury.as_ref().expect("built above");
+                    wb.residual(lr, &self.ops.f, &state.u, &self.v_hat, &mut self.tmp);
+                }
+                None => {
+                    self.tmp.copy_from(&self.ops.f);
+                    self.tmp.gemv(-1.0, &self.ops.k, &state.u, 1.0);
+                    self.tmp.gemv(-1.0, &self.ops.c, &self.v_hat, 1.0);
+                }
+            }
             self.rhs.axpy(1.0 - alpha_f, &self.tmp, 1.0);
             if alpha_f != 0.0 {
                 self.rhs.axpy(-alpha_f, &state.g, 1.0);
             }
-            let lu = self.lu.as_ref().expect("factorised above");
-            if !lu.solve_mut(&mut self.rhs) || !self.rhs.iter().all(|x| x.is_finite()) {
+            let solved = match &lr {
+                Some(lr) => {
+                    let (ka, ca) = (1.0 - alpha_f, a1 * (1.0 - alpha_f));
+                    let wb = self.woodbury.as_mut().expect("built for the residual");
+                    wb.solve(lr, ka, ca, &mut self.rhs)
+                }
+                None => {
+                    let lu = self.lu.as_ref().expect("factorised above");
+                    lu.solve_mut(&mut self.rhs)
+                }
+            };
+            if !solved || !self.rhs.iter().all(|x| x.is_finite()) {
                 return Err(DynError::Numerical(
                     "the step produced a non-finite state (unstable or singular system)".into(),
                 ));
@@ -263,12 +300,45 @@ impl Integrator {
         std::mem::swap(&mut state.u, &mut self.u_new);
         std::mem::swap(&mut state.v, &mut self.v_new);
         if alpha_f != 0.0 {
-            state.g.copy_from(&self.ops.f);
-            state.g.gemv(1.0, &self.ops.k, &state.u, -1.0);
-            state.g.gemv(1.0, &self.ops.c, &state.v, 1.0);
+            match sys.low_rank() {
+                Some(lr) => {
+                    self.ensure_woodbury(&lr)?;
+                    let wb = self.woodbury.as_ref().expect("built above");
+                    wb.residual(&lr, &self.ops.f, &state.u, &state.v, &mut state.g);
+                    state.g.neg_mut();
+                }
+                None => {
+                    state.g.copy_from(&self.ops.f);
+                    state.g.gemv(1.0, &self.ops.k, &state.u, -1.0);
+                    state.g.gemv(1.0, &self.ops.c, &state.v, 1.0);
+                }
+            }
         }
         state.t = t_new;
         Ok(iterations)
+    }
+
+    /// The Woodbury solver of the model's current base, rebuilt when its version
+    /// changed.
+    fn ensure_woodbury(&mut self, lr: &LowRankTerms<'_>) -> Result<()> {
+        if self.woodbury.as_ref().map(|w| w.version) != Some(lr.version) {
+            let Coefficients {
+                beta,
+                gamma,
+                alpha_m,
+                alpha_f,
+            } = self.c;
+            let dt = self.settings.dt;
+            let (a0, a1) = (1.0 / (beta * dt * dt), gamma / (beta * dt));
+            self.woodbury = Some(Woodbury::new(
+                lr,
+                &self.mass,
+                1.0 - alpha_f,
+                a1 * (1.0 - alpha_f),
+                (1.0 - alpha_m) * a0,
+            )?);
+        }
+        Ok(())
     }
 
     /// Runs `n_steps` steps from `state`, calling `observer` after each; errors name
