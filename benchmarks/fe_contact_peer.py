@@ -108,6 +108,7 @@ def body_mesh(gear: ox.Gear, centres: np.ndarray, h_contact: float, h_far: float
     pts, r_bore = graded_points(gear, centres, h_contact, h_far)
     tri = Delaunay(pts)
     t = tri.simplices
+
     # Keep triangles whose centroid and edge midpoints lie in the material.
     def inside(x):
         r = np.hypot(x[:, 0], x[:, 1])
@@ -182,8 +183,9 @@ def compliance(body: Body, loads: list[list[tuple[int, np.ndarray]]]) -> np.ndar
 
 
 def outward_normal(gear: ox.Gear, p: np.ndarray, eps: float = 1e-7) -> np.ndarray:
-    gx = gear.material_depth(p + [eps, 0]) - gear.material_depth(p - [eps, 0])
-    gy = gear.material_depth(p + [0, eps]) - gear.material_depth(p - [0, eps])
+    ex, ey = np.array([eps, 0.0]), np.array([0.0, eps])
+    gx = gear.material_depth(p + ex) - gear.material_depth(p - ex)
+    gy = gear.material_depth(p + ey) - gear.material_depth(p - ey)
     g = np.c_[gx, gy]
     return -g / np.linalg.norm(g, axis=1)[:, None]
 
@@ -208,7 +210,7 @@ def ray_gap(gear, to_local, p, n, t_max):
 def facet_load(body: Body, q: np.ndarray, f: np.ndarray):
     """Point force f at q on the nearest boundary facet (P2 edge shape functions)."""
     xy = body.basis.doflocs
-    a, m, b = (xy[:, body.facets[:, k]].T for k in range(3))
+    a, _, b = (xy[:, body.facets[:, k]].T for k in range(3))
     ab = b - a
     s = np.clip(np.einsum("ij,ij->i", q - a, ab) / np.einsum("ij,ij->i", ab, ab), 0, 1)
     d = np.linalg.norm(a + s[:, None] * ab - q, axis=1)

@@ -25,17 +25,24 @@ def test_result_is_consistent(sp_curve):
     np.testing.assert_allclose(r.transmission_error, r.torque / r.torsional, rtol=1e-12)
     assert set(np.unique(r.pairs_in_contact)) == {1, 2}
     # Double contact is stiffer than single contact everywhere.
-    assert r.torsional[r.pairs_in_contact == 2].min() > 1.3 * r.torsional[r.pairs_in_contact == 1].max()
+    assert (
+        r.torsional[r.pairs_in_contact == 2].min()
+        > 1.3 * r.torsional[r.pairs_in_contact == 1].max()
+    )
     # The contact forces balance the torque about the driver centre.
     f = np.nansum(r.contact_force, axis=1)
     assert np.all(f > 0.99 * r.torque / p.driver.base_radius)
-    # Involute contacts lie on the line of action (tip-corner contacts leave it).
+    # Involute contacts lie on the line of action (tip-corner contacts leave it): the
+    # material points that meet (reported on the undeformed driver) are off the rigid
+    # line only by the tangential surface displacements, less than the elastic approach.
     d = np.asarray(p._core.line_of_action_direction)
     pp = np.array([0.0, p._core.operating_pitch_radius[0]])
     on = (r.load_sharing > 0) & (r.corner_contact == 0)
-    pts = r.contact_point[on]
-    off = np.abs((pts[:, 0] - pp[0]) * d[1] - (pts[:, 1] - pp[1]) * d[0])
-    assert off.max() < 1e-6
+    off = np.abs(
+        (r.contact_point[..., 0] - pp[0]) * d[1] - (r.contact_point[..., 1] - pp[1]) * d[0]
+    )
+    approach = np.broadcast_to((r.transmission_error * p.driver.base_radius)[:, None], off.shape)
+    assert np.all(off[on] < approach[on])
     # Hertz: the patch of a single pair at the pitch point, b = sqrt(4 P R / (pi E*)).
     e_star = 206e9 / 2.0  # plane stress, two equal bodies
     r1, r2 = (g.base_radius * np.tan(p.operating_pressure_angle) for g in (p.driver, p.driven))
@@ -63,7 +70,9 @@ def test_save_load_xarray_and_plots(sp_curve, tmp_path):
 def test_progress_is_reported():
     calls = []
     p = thesis.sun_planet_pair()
-    ox.mesh_stiffness(p, positions=4, cycles=1, accuracy="fast", progress=lambda d, t: calls.append((d, t)))
+    ox.mesh_stiffness(
+        p, positions=4, cycles=1, accuracy="fast", progress=lambda d, t: calls.append((d, t))
+    )
     assert sorted(calls)[-1] == (4, 4) and len(calls) == 4
 
 
@@ -99,8 +108,12 @@ def test_crack_lowers_the_stiffness_while_the_tooth_meshes():
     ratio = cracked.torsional / healthy.torsional
     assert ratio.min() < 0.95
     assert np.all(ratio < 1.0 + 1e-9)
-    # The crack is on the loaded flank's fillet (tension side): its faces open.
-    assert cracked.cracks["driver"]["min_face_opening"] > 0
+    # The crack is on the loaded flank's fillet (tension side): its faces open while
+    # the cracked tooth carries load.
+    k = list(cracked.driver_tooth).index(1)
+    loaded = cracked.load_sharing[:, k] > 0
+    assert loaded.sum() >= 4
+    assert np.all(np.asarray(cracked.cracks["driver"]["face_opening"])[loaded] > 0)
     # While the cracked tooth is far from the mesh (the third cycle), only the
     # body around it is softer: a small effect.
     assert ratio[-3:].min() > 0.99

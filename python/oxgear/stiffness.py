@@ -349,7 +349,10 @@ def _from_fe_dict(pair, d, torque, cycles, driver_crack, driven_crack, meta) -> 
         if crack is None:
             continue
         opening = d[f"{role}_crack_min_opening"]
-        cracks[role] = asdict(crack) | {"min_face_opening": float(np.nanmin(opening))}
+        cracks[role] = asdict(crack) | {
+            "min_face_opening": float(np.nanmin(opening)),
+            "face_opening": np.asarray(opening, dtype=float).tolist(),
+        }
         if np.nanmin(opening) < -1e-9:
             warn.append(
                 f"{role} crack: the crack faces overlap by up to {-np.nanmin(opening):.2e} m at "

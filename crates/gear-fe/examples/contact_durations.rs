@@ -15,10 +15,17 @@ fn main() {
     let which = a.get(1).map(String::as_str).unwrap_or("t1");
     let level: u32 = a.get(2).map(|s| s.parse().unwrap()).unwrap_or(3);
     let torque: f64 = a.get(3).map(|s| s.parse().unwrap()).unwrap_or(100.0);
-    let width: f64 = a.get(4).map(|s| s.parse::<f64>().unwrap() * 1e-3).unwrap_or(1e-3);
+    let width: f64 = a
+        .get(4)
+        .map(|s| s.parse::<f64>().unwrap() * 1e-3)
+        .unwrap_or(1e-3);
     let dds: Vec<f64> = a
         .get(5)
-        .map(|s| s.split(',').map(|x| x.parse::<f64>().unwrap() * 1e-3).collect())
+        .map(|s| {
+            s.split(',')
+                .map(|x| x.parse::<f64>().unwrap() * 1e-3)
+                .collect()
+        })
         .unwrap_or(vec![0.0]);
     let step: f64 = a.get(6).map(|s| s.parse().unwrap()).unwrap_or(0.05);
     let (g1, g2, e) = match which {
@@ -31,7 +38,9 @@ fn main() {
     let cycle = base.mesh_cycle();
     let n = (cycle.to_degrees() / step).round() as usize;
     // One cycle centred on the single-contact zone of pair 0 (around the pitch point).
-    let angles: Vec<f64> = (0..n).map(|i| -0.5 * cycle + cycle * i as f64 / n as f64).collect();
+    let angles: Vec<f64> = (0..n)
+        .map(|i| -0.5 * cycle + cycle * i as f64 / n as f64)
+        .collect();
     let spec = PairSpec {
         level,
         ..PairSpec::new([(e, 0.3), (e, 0.3)], Accuracy::Default, angles.clone())
@@ -39,7 +48,12 @@ fn main() {
     let model = PairModel::new(&base, &spec).unwrap();
     if let Ok(a) = std::env::var("ANGLE") {
         let pair = GearPair::new(g1.clone(), g2.clone(), Some(d0 + dds[0])).unwrap();
-        let r = model.sweep(&pair, torque, &[a.parse::<f64>().unwrap().to_radians()], None);
+        let r = model.sweep(
+            &pair,
+            torque,
+            &[a.parse::<f64>().unwrap().to_radians()],
+            None,
+        );
         println!("{:?}", r.map(|c| c.torsional));
         return;
     }
@@ -49,7 +63,12 @@ fn main() {
         let nk = c.pair_index.len();
         for thr in [0.0, 0.01] {
             let single: Vec<bool> = (0..n)
-                .map(|p| (0..nk).filter(|&j| c.load_sharing[p * nk + j] > thr).count() == 1)
+                .map(|p| {
+                    (0..nk)
+                        .filter(|&j| c.load_sharing[p * nk + j] > thr)
+                        .count()
+                        == 1
+                })
                 .collect();
             // Longest run of single contact.
             let (mut best, mut run, mut start, mut bstart) = (0, 0, 0, 0);
@@ -67,7 +86,10 @@ fn main() {
                     run = 0;
                 }
             }
-            let theory = pair.single_contact_zone().map(|[a, b]| (b - a).to_degrees()).unwrap_or(0.0);
+            let theory = pair
+                .single_contact_zone()
+                .map(|[a, b]| (b - a).to_degrees())
+                .unwrap_or(0.0);
             println!(
                 "{which} dd = {:.2} mm, T = {torque}, width {} mm, share > {thr}: single contact {:.2} deg (from {:.2} to {:.2}), theory {:.2} deg, mean K {:.4e}",
                 dd * 1e3,

@@ -28,7 +28,9 @@ fn main() {
         .get(5)
         .map(|s| s.parse::<f64>().unwrap() * 1e-3)
         .unwrap_or(17e-3);
-    let dd: f64 = std::env::var("DD").map(|v| v.parse::<f64>().unwrap() * 1e-3).unwrap_or(0.0);
+    let dd: f64 = std::env::var("DD")
+        .map(|v| v.parse::<f64>().unwrap() * 1e-3)
+        .unwrap_or(0.0);
     let (pair, e, support) = match which {
         "rp" => (
             GearPair::new(
@@ -99,7 +101,7 @@ fn main() {
     );
     let nk = c.pair_index.len();
     println!("pairs {:?}", c.pair_index);
-    for p in 0..angles.len() {
+    for (p, angle) in angles.iter().enumerate() {
         let shares: Vec<String> = (0..nk)
             .map(|j| format!("{:.3}", c.load_sharing[p * nk + j]))
             .collect();
@@ -108,7 +110,7 @@ fn main() {
             .collect();
         println!(
             "{:7.3} deg  K = {:.4e} N m/rad  kl = {:.4e} N/m  TE = {:.3e}  close {:.2e}  n = {}  strips {}  share [{}]  width mm [{}]",
-            angles[p].to_degrees(),
+            angle.to_degrees(),
             c.torsional[p],
             c.linear[p],
             c.transmission_error[p],

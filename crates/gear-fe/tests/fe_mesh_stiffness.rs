@@ -52,8 +52,12 @@ fn stiffness_is_periodic_over_a_mesh_cycle() {
         ("sun-planet", sun_planet(10e-3, 17e-3), 206e9),
         (
             "planet-ring",
-            GearPair::new(gear(39, 10e-3, false, 17e-3), gear(99, 10e-3, true, 17e-3), None)
-                .unwrap(),
+            GearPair::new(
+                gear(39, 10e-3, false, 17e-3),
+                gear(99, 10e-3, true, 17e-3),
+                None,
+            )
+            .unwrap(),
             206e9,
         ),
     ] {
@@ -79,15 +83,23 @@ fn identical_gears_are_symmetric_about_the_pitch_point() {
     // tip corner carries load the force leaves the line of action, its lever arms about
     // the two centres differ, and K_driver(s) != K_driver(-s): the symmetry holds only
     // in this sense (stiffness-methods.md).
-    let pair = GearPair::new(gear(23, 6e-3, false, 17e-3), gear(23, 6e-3, false, 17e-3), None)
-        .unwrap();
+    let pair = GearPair::new(
+        gear(23, 6e-3, false, 17e-3),
+        gear(23, 6e-3, false, 17e-3),
+        None,
+    )
+    .unwrap();
     let cycle = pair.mesh_cycle();
     let half: Vec<f64> = (1..=6).map(|k| k as f64 * 0.5 * cycle / 6.0).collect();
     let mut angles: Vec<f64> = half.iter().map(|a| -a).collect();
     angles.extend(&half);
     let m = model(&pair, 69e9, 2, &angles);
-    let drv = m.sweep_at(&pair, 100.0, &angles, Hub::Driver, None).unwrap();
-    let dvn = m.sweep_at(&pair, 100.0, &angles, Hub::Driven, None).unwrap();
+    let drv = m
+        .sweep_at(&pair, 100.0, &angles, Hub::Driver, None)
+        .unwrap();
+    let dvn = m
+        .sweep_at(&pair, 100.0, &angles, Hub::Driven, None)
+        .unwrap();
     let mut corner_asymmetry: f64 = 0.0;
     for (k, a) in half.iter().enumerate() {
         let (plus, mirror) = (drv.torsional[6 + k], dvn.torsional[k]);
@@ -128,7 +140,10 @@ fn linear_stiffness_per_face_width_is_invariant_under_scaling() {
     let cs = curve(&small, 206e9, 2, 12.5, &a);
     for p in 0..2 {
         let (kb, ks) = (cb.linear[p] / 17e-3, cs.linear[p] / 8.5e-3);
-        println!("position {p}: k/b = {kb:.6e} vs {ks:.6e} N/m^2 ({:.1e})", rel(kb, ks));
+        println!(
+            "position {p}: k/b = {kb:.6e} vs {ks:.6e} N/m^2 ({:.1e})",
+            rel(kb, ks)
+        );
         assert!(rel(kb, ks) < 1e-6);
         // Torsional: linear x r_b^2, so x 1/2 x 1/4.
         assert!(rel(cb.torsional[p], 8.0 * cs.torsional[p]) < 1e-6);
@@ -180,7 +195,12 @@ fn mesh_stiffness_converges_with_the_mesh_level() {
     }
     for w in rows.windows(2) {
         for (a, b) in [(w[0].1, w[1].1), (w[0].2, w[1].2), (w[0].3, w[1].3)] {
-            assert!(rel(a, b) < 5e-3, "levels {} -> {}: {a} vs {b}", w[0].0, w[1].0);
+            assert!(
+                rel(a, b) < 5e-3,
+                "levels {} -> {}: {a} vs {b}",
+                w[0].0,
+                w[1].0
+            );
         }
         // Monotone: each level a little softer (the matching depth shrinks with h).
         assert!(w[1].3 < w[0].3);
@@ -198,11 +218,11 @@ fn contact_extends_beyond_the_theoretical_path_under_load() {
     let c = curve(&pair, 206e9, 2, 100.0, &angles);
     let nk = c.pair_index.len();
     let col0 = c.pair_index.iter().position(|&k| k == 0).unwrap();
-    for p in 0..2 {
+    for (p, angle) in angles.iter().enumerate() {
         let share = c.load_sharing[p * nk + col0];
         println!(
             "{:.3} deg past the end of the path: pair 0 carries {:.1} % (corner contact {})",
-            (angles[p] - end).to_degrees(),
+            (angle - end).to_degrees(),
             100.0 * share,
             c.corner_contact[p * nk + col0]
         );
@@ -211,7 +231,6 @@ fn contact_extends_beyond_the_theoretical_path_under_load() {
     }
     // ... and at a tenth of the load per width far less of it.
     let light = curve(&pair, 206e9, 2, 10.0, &angles[..1]);
-    let nk = light.pair_index.len();
     let col = light.pair_index.iter().position(|&k| k == 0);
     let s_light = col.map(|c| light.load_sharing[c]).unwrap_or(0.0);
     assert!(s_light < c.load_sharing[col0]);
@@ -231,7 +250,10 @@ fn bad_input_is_refused_with_the_parameter_named() {
     }
     assert!(matches!(
         positions(&pair, 0, 1.0),
-        Err(FeError::InvalidParameter { param: "positions", .. })
+        Err(FeError::InvalidParameter {
+            param: "positions",
+            ..
+        })
     ));
     // Positions the model was not built for.
     let far = vec![5.0 * pair.mesh_cycle()];

@@ -462,7 +462,14 @@ impl PairModel {
                 r
             })
             .collect::<FeResult<_>>()?;
-        Ok(self.assemble(pair, torque, angles, hub, &results, t0.elapsed().as_secs_f64()))
+        Ok(self.assemble(
+            pair,
+            torque,
+            angles,
+            hub,
+            &results,
+            t0.elapsed().as_secs_f64(),
+        ))
     }
 
     fn assemble(

@@ -42,7 +42,7 @@ impl ToothPlacement {
         }
     }
     /// Pair-frame point to the gear frame of the body (the FE mesh's frame).
-    fn to_gear(&self, p: Vec2) -> Vec2 {
+    fn to_gear(self, p: Vec2) -> Vec2 {
         (p - self.center).rotated(-self.gear_angle)
     }
     fn dir_to_gear(&self, d: Vec2) -> Vec2 {
@@ -305,7 +305,7 @@ pub fn make_strips(
     strict: bool,
 ) -> FeResult<Vec<Strip>> {
     let w = (tau_hi - tau_lo) / n as f64;
-    if !(w > 0.0) {
+    if w.is_nan() || w <= 0.0 {
         return Err(FeError::Contact(format!(
             "tooth pair {}: empty strip range [{tau_lo:e}, {tau_hi:e}] m",
             z.k
@@ -334,9 +334,8 @@ pub fn make_strips(
         };
         let mut loads = Vec::with_capacity(2);
         let mut obs = Vec::with_capacity(2);
-        for b in 0..2 {
+        for (b, body) in bodies.iter().enumerate() {
             let tp = &z.teeth[b];
-            let body = bodies[b];
             let surf = body.influence.surface(tp.surface);
             let pt = if b == 0 { p1 } else { p2 };
             let (e0, e1) = if b == 0 {
