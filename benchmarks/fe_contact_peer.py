@@ -53,7 +53,7 @@ def size_field(x: np.ndarray, centres: np.ndarray, h_contact: float, h_far: floa
 def graded_points(gear: ox.Gear, centres: np.ndarray, h_contact: float, h_far: float):
     """A graded point set of the gear body (gear frame) and its bore radius."""
     r_out = gear.tip_radius
-    r_bore = gear.body_radius
+    r_bore = gear.hub_radius
     # Outline: sample finely, keep points spaced by the local size.
     fine = gear.outline(min(h_contact, 0.02 * gear.module))
     keep = [0]
@@ -109,14 +109,21 @@ def body_mesh(gear: ox.Gear, centres: np.ndarray, h_contact: float, h_far: float
     tri = Delaunay(pts)
     t = tri.simplices
 
-    # Keep triangles whose centroid and edge midpoints lie in the material.
-    def inside(x):
-        r = np.hypot(x[:, 0], x[:, 1])
-        return (gear.material_depth(x) > -1e-12) & (r > r_bore * (1 + 1e-9))
+    # Keep triangles whose centroid and edge midpoints lie in the material. A chord of
+    # the bore polygon has its midpoint at r_bore cos(pi / n_bore); a chord along a
+    # concave part of the outline (the root fillets) lies outside the material by its
+    # sagitta, well below h_far / 50 for these sizes, while an edge across a tooth gap
+    # is millimetres outside.
+    n_bore = max(24, int(2 * np.pi * r_bore / h_far))
+    r_chord = r_bore * np.cos(np.pi / n_bore) * (1 - 1e-9)
 
-    keep = inside(pts[t].mean(axis=1))
+    def inside(x, tol):
+        r = np.hypot(x[:, 0], x[:, 1])
+        return (gear.material_depth(x) > -tol) & (r > r_chord)
+
+    keep = inside(pts[t].mean(axis=1), 1e-12)
     for a, b in ((0, 1), (1, 2), (2, 0)):
-        keep &= inside(0.5 * (pts[t[:, a]] + pts[t[:, b]]))
+        keep &= inside(0.5 * (pts[t[:, a]] + pts[t[:, b]]), 0.02 * h_far)
     t = t[keep]
     used = np.unique(t)
     remap = -np.ones(len(pts), dtype=int)
