@@ -85,6 +85,7 @@ def test_stiffness_rises_with_torque():
     assert hi.meta["linear_in_torque"] is False
 
 
+@pytest.mark.slow
 def test_ring_supports():
     p = thesis.planet_ring_pair()
     a = dict(torque=185.7, positions=2, cycles=0.5, accuracy="fast")
@@ -122,13 +123,17 @@ def test_crack_lowers_the_stiffness_while_the_tooth_meshes():
 def test_fe_table_over_centre_distance(tmp_path):
     p = thesis.spur_pair_type1()
     t = mesh_stiffness_table(
-        p, offsets=[0.0, 0.5e-3], method="fe", positions_per_cycle=8, accuracy="fast"
+        p, offsets=[0.0, 0.75e-3, 1.5e-3], method="fe", positions_per_cycle=8, accuracy="fast"
     )
-    assert t.torsional.shape == (2, 8)
+    assert t.torsional.shape == (3, 8)
     # Wider centre distance: shorter path of contact, softer mesh on average.
-    assert t.torsional[1].mean() < t.torsional[0].mean()
+    assert np.all(np.diff(t.torsional.mean(axis=1)) < 0)
     back = StiffnessTable.load(t.save(tmp_path / "table.npz"))
     assert back == t and back.meta["fe"]["level"] == 3
+    # The reloaded table drives the spur dynamics (thesis Model II: K(theta, d(t))).
+    np.testing.assert_allclose(back.evaluate(back.angle, 0.75e-3), t.torsional[1], rtol=1e-12)
+    out = ox.dynamics.SpurPair(p, mesh_stiffness=back).simulate(duration=0.005, dt=1e-5)
+    assert np.all(np.isfinite(out.center_distance)) and out.iterations.max() >= 1
 
 
 def test_model_reuse_for_centre_distances():

@@ -89,3 +89,18 @@ def test_cracked_sun_keeps_the_thesis_share_of_its_stiffness():
     cracked = fe_model(p, angles, driver_crack=crack).sweep(p._core, 100.0, angles)["torsional"]
     remaining = 100 * np.min(cracked / healthy)
     assert remaining == pytest.approx(89.8, abs=3.0)
+
+
+@pytest.mark.slow
+def test_the_two_finest_mesh_levels_agree_within_half_a_percent():
+    # Sun-planet, 17 mm, 100 N m: pitch point (single contact), middle of the double
+    # zone and the mean over one mesh cycle, levels 7 and 8 (the finest); the default
+    # level (5) is documented with its error in docs/validation.md.
+    p = thesis.sun_planet_pair()
+    a = dict(torque=100.0, positions=6, cycles=1)
+    k7, k8 = (ox.mesh_stiffness(p, level=lv, **a) for lv in (7, 8))
+    for x7, x8 in ((k7.torsional[0], k8.torsional[0]), (k7.torsional[3], k8.torsional[3])):
+        assert abs(x7 / x8 - 1) < 5e-3
+    assert abs(k7.mean() / k8.mean() - 1) < 5e-3
+    # Refinement softens monotonically (the matching depth shrinks with the element).
+    assert k8.mean() < k7.mean()
