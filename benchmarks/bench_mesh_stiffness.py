@@ -45,6 +45,12 @@ def main():
     ap.add_argument("--positions", type=int, default=72)
     ap.add_argument("--peer-positions", type=int, default=2)
     ap.add_argument("--no-peer", action="store_true")
+    ap.add_argument(
+        "--peer-h-far",
+        type=float,
+        default=4.0,
+        help="peer element size away from the contacts, as module / this",
+    )
     args = ap.parse_args()
     print(
         f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; {cpu_name()}; "
@@ -81,7 +87,9 @@ def main():
     ]
     t_peer = []
     for i in idx:
-        p = peer_stiffness(pair, float(r.angle[i]), torque)
+        p = peer_stiffness(
+            pair, float(r.angle[i]), torque, h_far=pair.driver.module / args.peer_h_far
+        )
         t_peer.append(p["seconds"])
         print(
             f"peer sun-planet at {np.degrees(r.angle[i]):.3f} deg: K {p['torsional']:.5e} "
