@@ -73,8 +73,12 @@ def test_type2_single_contact_durations_of_table_4_3():
         rigid = (2.0 - rounded_contact_ratio(pair)) * np.degrees(cycle)
         light = single_zone(model, pair, 1.0, cycle)
         lighter = single_zone(model, pair, 0.2, cycle)
-        assert loaded < light < lighter < rigid
-        assert rigid - lighter < 0.5
+        lightest = single_zone(model, pair, 0.01, cycle)
+        assert loaded < light < lighter < lightest < rigid
+        # 0.01 N m on 1 mm: the approach is tens of nanometres, the zone within 0.1 deg
+        # of the kinematics (it was 0.24 deg beyond it before pairs at a spuriously
+        # high closest approach were kept as candidates).
+        assert rigid - lightest < 0.1
 
 
 def test_cracked_sun_keeps_the_thesis_share_of_its_stiffness():

@@ -113,7 +113,7 @@ def test_stiffness_of_an_internal_pair_from_a_file(tmp_path):
         (["--module", "-1"], "driver.module (--module) = -1.0: must be > 0 (m)"),
         (["--driver-teeth", "6"], "driver: impossible geometry: undercut"),
         (["--crack", "driven", "--crack-length", "0.05"], "crack: crack: length = 5.0000e-2 m"),
-        (["--method", "fe"], "finite-element mesh stiffness is not available"),
+        (["--method", "fe", "--torque", "0"], "torque"),
     ],
 )
 def test_stiffness_errors_name_the_flag(args, expected, tmp_path, capsys):

@@ -118,10 +118,15 @@ pub fn solve_position(
     let m = bodies[0].spec.gear.spec.module;
     let max_half = 0.6 * m;
     // Pairs further apart than a few approach estimates cannot touch (the penetration
-    // check below covers the pairs within reach of the estimate).
+    // check below covers the pairs within reach of the estimate). The floor: the
+    // closest approach of a pair just past the start of contact at a rounded driven tip
+    // can come out a few micrometres high (its strips, intersected with the exact
+    // outlines, find the touching point), which at vanishing loads would otherwise drop
+    // a touching pair unchecked.
+    let reach = (4.0 * g_lim).max(5e-4 * m);
     let zones: Vec<Zone> = zones
         .iter()
-        .filter(|z| z.gap - z.lever * closing < 4.0 * g_lim)
+        .filter(|z| z.gap - z.lever * closing < reach)
         .cloned()
         .collect();
     // Candidate range of every zone: where its rigid gap, less the closing rotation,
