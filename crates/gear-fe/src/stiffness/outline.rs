@@ -130,13 +130,52 @@ impl ToothOutline {
         starts.truncate(4);
         let mut best = (f64::INFINITY, 0.0);
         for &i in &starts {
-            let u = self.newton_project(p, self.samples[i].0);
-            let dist = (self.point(u) - p).norm();
+            let lo = if i == 0 { 0.0 } else { self.samples[i - 1].0 };
+            let hi = if i + 1 == n {
+                self.len()
+            } else {
+                self.samples[i + 1].0
+            };
+            let mut u = self.newton_project(p, self.samples[i].0);
+            let mut dist = (self.point(u) - p).norm();
+            // Gauss-Newton finds stationary points of the distance, maxima included (on
+            // the 0.1 mm tip round it can end on the far side of the circle, a tenth of
+            // a millimetre off): keep it only if it stays in its start's bracket and does
+            // not lose to the sample; otherwise minimise over the bracket directly.
+            if u < lo || u > hi || dist > d[i] {
+                u = self.golden_project(p, lo, hi);
+                dist = (self.point(u) - p).norm();
+            }
             if dist < best.0 {
                 best = (dist, u);
             }
         }
         best.1
+    }
+
+    /// Parameter in [lo, hi] nearest to `p` by golden-section search (the distance is
+    /// unimodal over two sample spacings).
+    fn golden_project(&self, p: Vec2, mut a: f64, mut b: f64) -> f64 {
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let f = |u: f64| (self.point(u) - p).norm();
+        let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
+        let (mut f1, mut f2) = (f(x1), f(x2));
+        for _ in 0..80 {
+            if f1 < f2 {
+                b = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = b - g * (b - a);
+                f1 = f(x1);
+            } else {
+                a = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = a + g * (b - a);
+                f2 = f(x2);
+            }
+        }
+        0.5 * (a + b)
     }
 
     fn newton_project(&self, p: Vec2, mut u: f64) -> f64 {
