@@ -76,8 +76,8 @@ def test_type2_single_contact_durations_of_table_4_3():
         lightest = single_zone(model, pair, 0.01, cycle)
         assert loaded < light < lighter < lightest < rigid
         # 0.01 N m on 1 mm: the approach is tens of nanometres, the zone within 0.1 deg
-        # of the kinematics (it was 0.24 deg beyond it before pairs at a spuriously
-        # high closest approach were kept as candidates).
+        # of the kinematics (it was 0.24 deg beyond it while the outline projection
+        # could land on the far side of the tip round, docs/validation.md).
         assert rigid - lightest < 0.1
 
 
