@@ -25,4 +25,8 @@ pub mod io;
 pub mod mesh;
 pub mod solve;
 
+// FE contact and mesh stiffness (issue 4).
+pub mod contact;
+pub mod stiffness;
+
 pub use fe_error::FeError;

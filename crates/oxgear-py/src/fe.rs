@@ -34,6 +34,8 @@ impl IntoPyErrWith for FeError {
             FeError::NotPositiveDefinite { .. } | FeError::LinearAlgebra(_) => "NumericalError",
             FeError::Io(_) => "InputError",
             FeError::MemoryLimit { .. } => "ResourceError",
+            FeError::Contact(_) => "ConvergenceError",
+            FeError::Resource(_) => "ResourceError",
         };
         oxgear_err(py, class, self.to_string())
     }

@@ -1,6 +1,7 @@
 //! Python bindings of the oxgear engine: conversions, error mapping and GIL release
 //! only. The numerics live in gear-fe and gear-dyn.
 
+mod contact;
 mod dynamics;
 mod errors;
 mod fe;
@@ -30,6 +31,9 @@ mod _oxgear {
 
     #[pymodule_export]
     use super::fe::{solve_static, stiffness_matrix, write_mesh_vtu, PyGearMesh};
+
+    #[pymodule_export]
+    use super::contact::PyFePairModel;
 
     #[pymodule_export]
     use super::planetary_model::PyPlanetaryModel;
