@@ -18,6 +18,15 @@ from typing import Any
 from ..errors import InputError
 from . import model
 from .schema import Field, Issue, Table, drop_none, to_toml, validate
+from .schema_dynamics import (
+    DETECTABILITY,
+    DYNAMICS,
+    RING,
+    SPUR_DIAGNOSTICS,
+    SPUR_DYNAMICS,
+    SUPPORT_CASES,
+    SUPPORT_FIELDS,
+)
 
 __all__ = [
     "CRACK_CASES",
@@ -29,7 +38,6 @@ __all__ = [
 ]
 
 CRACK_CASES = ("healthy", "sun", "planet_sun_side", "planet_ring_side", "ring")
-SUPPORT_CASES = ("uniform", "pins")
 
 
 def _gear(teeth: int, doc: str, addendum: float = 1.0, **extra: Field) -> Table:
@@ -144,25 +152,8 @@ SCHEMA = Table(
             "Operating point (thesis Ch. 6: 100 N*m in, 27.6 rad/s carrier in steady state)",
         ),
         "supports": Table(
-            {
-                "cases": Field(
-                    "str_list",
-                    ["uniform", "pins"],
-                    "ring supports to study",
-                    choices=SUPPORT_CASES,
-                    unique=True,
-                ),
-                "pins": Field("int", 11, "number of pins (pin support)", lo=1, hi=1000),
-                "pin_stiffness": Field(
-                    "float",
-                    1e8,
-                    "stiffness of each pin (thesis Ch. 5: 1e7 to 1e9)",
-                    "N/m",
-                    lo=0.0,
-                    lo_open=True,
-                ),
-            },
-            "Ring supports: uniform (fully constrained rim) or pins (thesis Ch. 5, 6.3)",
+            dict(SUPPORT_FIELDS),
+            "Ring supports: uniform (a foundation along the rim) or pins (thesis Ch. 5, 6.3)",
         ),
         "cracks": Table(
             {
@@ -267,38 +258,27 @@ SCHEMA = Table(
                     ),
                     "Material of the spur pair (thesis Table 4.1: E = 69 GPa)",
                 ),
+                "dynamics": SPUR_DYNAMICS,
+                "diagnostics": SPUR_DIAGNOSTICS,
             },
             "The fixed-axis spur pair of thesis Ch. 4 (type 1, 23/23, m = 6 mm)",
         ),
-        "dynamics": Table(
-            {
-                "transient_revolutions": Field(
-                    "int", 2, "start-up discarded", "carrier revolutions", lo=0, hi=10_000
-                ),
-                "revolutions": Field(
-                    "int", 4, "steady state recorded", "carrier revolutions", lo=1, hi=10_000
-                ),
-                "time_step": Field(
-                    "float", 1e-5, "integration time step", "s", lo=0.0, lo_open=True
-                ),
-                "mesh_damping_ratio": Field(
-                    "float", 0.03, "mesh damping ratio (thesis App. C)", lo=0.0, hi=1.0
-                ),
-            },
-            "Time-domain dynamics settings (used by the dynamics stages)",
-        ),
+        "dynamics": DYNAMICS,
+        "ring": RING,
         "sensors": Table(
             {
                 "torsional": Field("bool", True, "carrier angular speed signal (thesis 7.2.1)"),
-                "ring_transducers_deg": Field(
+                "ring_transducer_teeth": Field(
                     "float_list",
-                    [0.0],
-                    "ring transducer positions (thesis 7.2.2)",
-                    "deg",
+                    [0.0, 3.0, 4.5, 8.0],
+                    "ring transducer positions in ring tooth pitches from ring tooth 0 "
+                    "(thesis §7.3.2: on a pin, 3rd tooth, mid-bay, 8th tooth)",
                     lo=0.0,
-                    hi=360.0,
-                    hi_open=True,
-                    max_len=1000,
+                    max_len=100,
+                    unique=True,
+                ),
+                "sun_probe": Field(
+                    "bool", True, "sun-centre displacement probe, fixed frame x (thesis 7.4.1)"
                 ),
                 "sample_rate": Field("float", 20e3, "sampling rate", "Hz", lo=0.0, lo_open=True),
                 "noise": Field("float", 0.0, "measurement noise std / signal std", lo=0.0, hi=1e3),
@@ -358,13 +338,28 @@ SCHEMA = Table(
                     lo_open=True,
                     max_len=100,
                 ),
+                "pins_residual_extra_orders": Field(
+                    "float_list",
+                    [33.0],
+                    "orders also removed from the residual of the pin-supported cases "
+                    "(thesis Fig. 7.27: 33 and its harmonics)",
+                    "orders",
+                    lo=0.0,
+                    lo_open=True,
+                    max_len=100,
+                ),
                 "fault_sidebands": Field(
-                    "int", 1, "n of the fault orders m*fm +- n*f_fault", lo=1, hi=20
+                    "int",
+                    2,
+                    "n of the fault orders m*fm +- n*f_fault (thesis: the sun's 170 is n = 2)",
+                    lo=1,
+                    hi=20,
                 ),
                 "wigner_ville": Field("bool", True, "pseudo Wigner-Ville of the residual"),
             },
-            "Diagnostics of every simulated signal (thesis Ch. 7)",
+            "Diagnostics of the planetary signals, in carrier orders (thesis Ch. 7)",
         ),
+        "detectability": DETECTABILITY,
     }
 )
 

@@ -244,6 +244,215 @@ def check(values: dict) -> list[Issue]:
             key = "spur_pair" if dd == 0 else f"spur_pair.center_distance_offsets[{i}]"
             _try(issues, key, lambda dd=dd: spur_pair(values, dd))
     issues += _check_signal_band(values, ps)
+    issues += _check_dynamics(values, ps)
+    return issues
+
+
+def _band_issues(prefix: str, d: dict, mesh: float, shaft_hz: float, rate: float) -> list[Issue]:
+    """The demodulation band about harmonic h of the mesh order must stay above order
+    0, below the angle resampling's Nyquist order and below the sampling rate's."""
+    centre = d["mesh_harmonic"] * mesh
+    top = centre + d["bandwidth_orders"] / 2
+    if centre - d["bandwidth_orders"] / 2 <= 0:
+        return [
+            Issue(
+                f"{prefix}.bandwidth_orders",
+                f" = {d['bandwidth_orders']!r}: the band about order {centre:g} must stay "
+                "above order 0",
+            )
+        ]
+    if top >= d["samples_per_rev"] / 2:
+        return [
+            Issue(
+                f"{prefix}.samples_per_rev",
+                f" = {d['samples_per_rev']}: too few for the band up to order {top:g} "
+                f"(needs more than {2 * top:g})",
+            )
+        ]
+    if rate <= 2 * top * shaft_hz:
+        return [
+            Issue(
+                "sensors.sample_rate" if prefix == "diagnostics" else f"{prefix}.sample_rate",
+                f" = {rate!r}: must exceed {2 * top * shaft_hz:.1f} Hz, twice the highest "
+                f"analysed frequency (order {top:g} at {shaft_hz:.3f} Hz)",
+            )
+        ]
+    return []
+
+
+def _check_dynamics(values: dict, ps: PlanetarySet) -> list[Issue]:
+    """Cross-key checks of the time-domain stages: records long enough for the
+    averages, a record rate no lower than the sampling rate, sensors on the ring."""
+    issues = []
+    dyn, diag, sensors = values["dynamics"], values["diagnostics"], values["sensors"]
+    if diag["average_revolutions"] > dyn["revolutions"]:
+        issues.append(
+            Issue(
+                "diagnostics.average_revolutions",
+                f" = {diag['average_revolutions']}: more than the "
+                f"dynamics.revolutions = {dyn['revolutions']} recorded",
+            )
+        )
+    rate = 1.0 / (dyn["output_every"] * dyn["time_step"])
+    if rate < sensors["sample_rate"] * (1 - 1e-9):
+        issues.append(
+            Issue(
+                "dynamics.output_every",
+                f" = {dyn['output_every']}: records at {rate:g} Hz, below "
+                f"sensors.sample_rate = {sensors['sample_rate']:g} Hz",
+            )
+        )
+    zr = ps.ring.teeth
+    for i, tooth in enumerate(sensors["ring_transducer_teeth"]):
+        if tooth >= zr:
+            issues.append(
+                Issue(
+                    f"sensors.ring_transducer_teeth[{i}]",
+                    f" = {tooth!r}: must be < {zr} (the ring has {zr} teeth)",
+                )
+            )
+    if values["supports"]["first_pin_tooth"] >= zr:
+        issues.append(
+            Issue(
+                "supports.first_pin_tooth",
+                f" = {values['supports']['first_pin_tooth']!r}: must be < {zr} (ring teeth)",
+            )
+        )
+    sp = values["spur_pair"]
+    if sp["enabled"]:
+        sd, sg = sp["dynamics"], sp["diagnostics"]
+        if sg["average_revolutions"] > sd["revolutions"]:
+            issues.append(
+                Issue(
+                    "spur_pair.diagnostics.average_revolutions",
+                    f" = {sg['average_revolutions']}: more than the "
+                    f"spur_pair.dynamics.revolutions = {sd['revolutions']} recorded",
+                )
+            )
+        if sd["crack_tooth"] >= sp["driver_teeth"]:
+            issues.append(
+                Issue(
+                    "spur_pair.dynamics.crack_tooth",
+                    f" = {sd['crack_tooth']}: must be < {sp['driver_teeth']} (pinion teeth)",
+                )
+            )
+        # Upper bound of the pinion speed: Tin = c w^2 without the small damping torque.
+        w = math.sqrt(sp["input_torque"] / sd["load_coefficient"])
+        issues += _band_issues(
+            "spur_pair.diagnostics",
+            sg,
+            float(sp["driver_teeth"]),
+            w / (2 * math.pi),
+            sg["sample_rate"],
+        )
+    return issues
+
+
+def _check_signal_band(values: dict, ps: PlanetarySet) -> list[Issue]:
+    """The demodulation band must fit the angle resampling and the sampling rate."""
+    fc = carrier_speed(values) / (2 * math.pi)
+    return _band_issues(
+        "diagnostics", values["diagnostics"], ps.orders().mesh, fc, values["sensors"]["sample_rate"]
+    )
+
+
+def _band_issues(prefix: str, d: dict, mesh: float, shaft_hz: float, rate: float) -> list[Issue]:
+    """The demodulation band about harmonic h of the mesh order must stay above order
+    0, below the angle resampling's Nyquist order and below the sampling rate's."""
+    centre = d["mesh_harmonic"] * mesh
+    top = centre + d["bandwidth_orders"] / 2
+    if centre - d["bandwidth_orders"] / 2 <= 0:
+        return [
+            Issue(
+                f"{prefix}.bandwidth_orders",
+                f" = {d['bandwidth_orders']!r}: the band about order {centre:g} must stay "
+                "above order 0",
+            )
+        ]
+    if top >= d["samples_per_rev"] / 2:
+        return [
+            Issue(
+                f"{prefix}.samples_per_rev",
+                f" = {d['samples_per_rev']}: too few for the band up to order {top:g} "
+                f"(needs more than {2 * top:g})",
+            )
+        ]
+    if rate <= 2 * top * shaft_hz:
+        return [
+            Issue(
+                "sensors.sample_rate" if prefix == "diagnostics" else f"{prefix}.sample_rate",
+                f" = {rate!r}: must exceed {2 * top * shaft_hz:.1f} Hz, twice the highest "
+                f"analysed frequency (order {top:g} at {shaft_hz:.3f} Hz)",
+            )
+        ]
+    return []
+
+
+def _check_dynamics(values: dict, ps: PlanetarySet) -> list[Issue]:
+    """Cross-key checks of the time-domain stages: records long enough for the
+    averages, a record rate no lower than the sampling rate, sensors on the ring."""
+    issues = []
+    dyn, diag, sensors = values["dynamics"], values["diagnostics"], values["sensors"]
+    if diag["average_revolutions"] > dyn["revolutions"]:
+        issues.append(
+            Issue(
+                "diagnostics.average_revolutions",
+                f" = {diag['average_revolutions']}: more than the "
+                f"dynamics.revolutions = {dyn['revolutions']} recorded",
+            )
+        )
+    rate = 1.0 / (dyn["output_every"] * dyn["time_step"])
+    if rate < sensors["sample_rate"] * (1 - 1e-9):
+        issues.append(
+            Issue(
+                "dynamics.output_every",
+                f" = {dyn['output_every']}: records at {rate:g} Hz, below "
+                f"sensors.sample_rate = {sensors['sample_rate']:g} Hz",
+            )
+        )
+    zr = ps.ring.teeth
+    for i, tooth in enumerate(sensors["ring_transducer_teeth"]):
+        if tooth >= zr:
+            issues.append(
+                Issue(
+                    f"sensors.ring_transducer_teeth[{i}]",
+                    f" = {tooth!r}: must be < {zr} (the ring has {zr} teeth)",
+                )
+            )
+    if values["supports"]["first_pin_tooth"] >= zr:
+        issues.append(
+            Issue(
+                "supports.first_pin_tooth",
+                f" = {values['supports']['first_pin_tooth']!r}: must be < {zr} (ring teeth)",
+            )
+        )
+    sp = values["spur_pair"]
+    if sp["enabled"]:
+        sd, sg = sp["dynamics"], sp["diagnostics"]
+        if sg["average_revolutions"] > sd["revolutions"]:
+            issues.append(
+                Issue(
+                    "spur_pair.diagnostics.average_revolutions",
+                    f" = {sg['average_revolutions']}: more than the "
+                    f"spur_pair.dynamics.revolutions = {sd['revolutions']} recorded",
+                )
+            )
+        if sd["crack_tooth"] >= sp["driver_teeth"]:
+            issues.append(
+                Issue(
+                    "spur_pair.dynamics.crack_tooth",
+                    f" = {sd['crack_tooth']}: must be < {sp['driver_teeth']} (pinion teeth)",
+                )
+            )
+        # Upper bound of the pinion speed: Tin = c w^2 without the small damping torque.
+        w = math.sqrt(sp["input_torque"] / sd["load_coefficient"])
+        issues += _band_issues(
+            "spur_pair.diagnostics",
+            sg,
+            float(sp["driver_teeth"]),
+            w / (2 * math.pi),
+            sg["sample_rate"],
+        )
     return issues
 
 

@@ -1,8 +1,9 @@
 """Simulated sensor channels and their measurement as on a test rig.
 
 :class:`SensorSignal` is the contract between the stages that simulate (dynamics,
-ring) and the diagnostics: a time record of one sensor with the carrier rotation at
-every sample, from the steady state. :func:`measure` turns it into what a data
+ring) and the diagnostics: a time record of one sensor with the rotation of its
+reference shaft (the carrier; a spur pair's pinion) at every sample, from the steady
+state; "carrier" below means that shaft. :func:`measure` turns it into what a data
 acquisition system would record (:class:`Measurement`):
 
 * resampled at the rig's sampling rate,
@@ -37,11 +38,14 @@ __all__ = ["Measurement", "RigOptions", "SensorSignal", "measure", "tacho_wavefo
 
 @dataclass(frozen=True, eq=False)
 class SensorSignal(Result):
-    """One simulated sensor channel over whole steady-state carrier revolutions.
+    """One simulated sensor channel over whole steady-state revolutions of its
+    reference shaft.
 
-    ``carrier_angle`` must increase strictly (the carrier turns one way); ``unit`` is
-    the unit of ``x``; ``is_carrier_speed`` marks a signal that is the carrier's
-    angular speed (the torsional signal of thesis §7.2.1).
+    ``carrier_angle`` is the rotation of the reference shaft the tachometer sits on
+    (``shaft``: the carrier of a planetary set, the pinion of a spur pair) and must
+    increase strictly; ``unit`` is the unit of ``x``; ``is_carrier_speed`` marks a
+    signal that is that shaft's angular speed (the torsional signal of thesis §7.2.1,
+    the pinion speed of §4.5).
     """
 
     SCHEMA = {
@@ -56,6 +60,7 @@ class SensorSignal(Result):
     quantity: str = ""
     unit: str = ""
     is_carrier_speed: bool = False
+    shaft: str = "carrier"
     meta: dict = field(default_factory=dict)
 
     def __post_init__(self):
@@ -123,6 +128,7 @@ class Measurement(Result):
     unit: str = ""
     pulses_per_rev: int = 1
     tacho_offset_rev: float = 0.0
+    shaft: str = "carrier"
     options: dict = field(default_factory=dict)
 
 
@@ -177,5 +183,6 @@ def measure(signal: SensorSignal, options: RigOptions | None = None) -> Measurem
         unit=signal.unit,
         pulses_per_rev=o.tacho_pulses_per_rev,
         tacho_offset_rev=offset,
+        shaft=signal.shaft,
         options=asdict(o),
     )

@@ -3,17 +3,32 @@
 (:mod:`oxgear.study.analysis`).
 
 Units: one per signal that an upstream unit declares in ``Unit.signals`` (id
-``<stage>/<unit id>/<signal>``, labels inherited plus ``sensor``). With no
-signal-producing stage in the pipeline it plans nothing, and the report says so.
+``<stage>/<unit id>/<signal>``, labels inherited plus ``sensor`` and ``source``). The
+upstream labels say how to analyse and present it:
+
+* ``analysis``: "planetary" (carrier orders, the ``[diagnostics]`` table; the pin
+  support also removes ``pins_residual_extra_orders`` and reports the pin orders) or
+  "spur" (pinion orders, ``[spur_pair.diagnostics]``, its own sampling rate);
+* ``group`` (a table and figure per group and sensor), ``column`` (one per unit in
+  it), ``reference`` (the healthy column it is compared with), ``member`` (the
+  cracked member whose fault orders are read; "" when healthy);
+* ``figures``: "all", "none" or the signal names that get figures (the others get
+  tables only, which keeps the report readable).
+
+With no signal-producing stage in the pipeline it plans nothing, and the report says
+so.
 """
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 
 from ..analysis import AnalysisSettings, analyze
 from ..signals import RigOptions, measure
 from ..stage import Stage, StageData, Unit
+from .dynamics import member_of
 
 SIGNAL_STAGES_NOTE = (
     "No stage in this build simulates a signal: the torsional (carrier speed) and ring "
@@ -24,19 +39,43 @@ SIGNAL_STAGES_NOTE = (
 )
 
 
+def pin_orders(cfg) -> list[float]:
+    """The orders a pin-supported ring adds: k·pins and the planet-pass multiples
+    N·pins (thesis §7.3: 11, 22, 33, 55)."""
+    p, n = cfg["supports.pins"], cfg["gear_set.n_planets"]
+    return sorted({float(k * p) for k in range(1, 6)} | {float(n * p)})
+
+
+def _settings(cfg, labels: dict) -> tuple[AnalysisSettings, RigOptions]:
+    rig = RigOptions.from_config(cfg["sensors"])
+    if labels.get("analysis") == "spur":
+        sd = cfg["spur_pair.diagnostics"]
+        a = AnalysisSettings.for_spur(
+            sd, cfg["spur_pair.driver_teeth"], cfg["diagnostics.fault_sidebands"]
+        )
+        return a, RigOptions(**(rig.__dict__ | {"sample_rate": sd["sample_rate"]}))
+    pins = labels.get("support") == "pins"
+    a = AnalysisSettings.from_config(
+        cfg["diagnostics"],
+        cfg.planetary_set(),
+        extra_orders=cfg["diagnostics.pins_residual_extra_orders"] if pins else (),
+        watch_orders=pin_orders(cfg),
+    )
+    return a, rig
+
+
 def plan(cfg, upstream) -> list[Unit]:
-    ps = cfg.planetary_set()
-    settings = AnalysisSettings.from_config(cfg["diagnostics"], ps).__dict__
-    settings["residual_extra_orders"] = list(settings["residual_extra_orders"])
-    rig = RigOptions.from_config(cfg["sensors"]).__dict__
     units = []
     for stage_name, stage_units in upstream.items():
         for u in stage_units:
+            if not u.signals:
+                continue
+            settings, rig = _settings(cfg, u.labels)
             for sig in u.signals:
                 units.append(
                     Unit(
                         f"{stage_name}/{u.id}/{sig}",
-                        {"signal": sig, "rig": rig, "analysis": settings},
+                        {"signal": sig, "rig": rig.__dict__, "analysis": settings.to_params()},
                         needs={"source": (stage_name, u.id)},
                         labels=dict(u.labels) | {"sensor": sig, "source": stage_name},
                     )
@@ -46,18 +85,49 @@ def plan(cfg, upstream) -> list[Unit]:
 
 def compute(unit: Unit, inputs) -> dict:
     p = unit.params
-    a = dict(p["analysis"])
-    a["residual_extra_orders"] = tuple(a["residual_extra_orders"])
     m = measure(inputs["source"][p["signal"]], RigOptions(**p["rig"]))
-    return {"measurement": m} | analyze(m, AnalysisSettings(**a))
+    return {"measurement": m} | analyze(m, AnalysisSettings.from_params(p["analysis"]))
 
 
-def _groups(data: StageData) -> dict[tuple, list]:
-    groups: dict[tuple, list] = {}
+def member(ud) -> str:
+    """The cracked member whose fault orders a unit's signal is read at ("" healthy)."""
+    lab = ud.unit.labels
+    return lab["member"] if "member" in lab else member_of(lab.get("case", ""))
+
+
+def column(ud) -> str:
+    return ud.unit.labels.get("column", ud.unit.labels.get("case", ud.unit.id))
+
+
+def groups(data: StageData) -> dict[tuple, list]:
+    """Units by (source, group, sensor), in plan order."""
+    out: dict[tuple, list] = {}
     for ud in data.units:
         lab = ud.unit.labels
-        groups.setdefault((lab["source"], lab.get("support", "-"), lab["sensor"]), []).append(ud)
-    return groups
+        key = (lab["source"], lab.get("group", lab.get("support", "-")), lab["sensor"])
+        out.setdefault(key, []).append(ud)
+    return out
+
+
+def reference_of(ud, units) -> object | None:
+    """The healthy unit a unit is compared with (None for that unit itself)."""
+    ref = ud.unit.labels.get("reference", "healthy")
+    if column(ud) == ref:
+        return None
+    return next((u for u in units if column(u) == ref), None)
+
+
+def fault_rise_db(ud, ref) -> float:
+    """Largest rise (dB) over the reference at the cracked member's fault orders."""
+    m = member(ud)
+    if not m:
+        return float("nan")
+    pairs = zip(
+        ud.outputs["levels"]["faults"][m],
+        ref.outputs["levels"]["faults"][m],
+        strict=True,
+    )
+    return max(a["db"] - b["db"] for a, b in pairs)
 
 
 def summarize(cfg, data: StageData) -> dict:
@@ -68,22 +138,18 @@ def summarize(cfg, data: StageData) -> dict:
         for sig in ("raw", "residual"):
             for k in ("std", "kurtosis", "crest_factor"):
                 out[f"{name}.{sig}.{k}"] = st[sig][k]
+        for sig in ("envelope", "am", "pm"):
+            out[f"{name}.{sig}.kurtosis"] = st[sig]["kurtosis"]
         for h, db in ud.outputs["levels"]["mesh"].items():
             out[f"{name}.mesh_harmonic_{h}_db"] = db
+        for o, db in ud.outputs["levels"]["watch"].items():
+            out[f"{name}.order_{o}_db"] = db
+    for units in groups(data).values():
+        for ud in units:
+            ref = reference_of(ud, units)
+            if ref is not None and member(ud):
+                out[f"{ud.unit.id.replace('/', '.')}.fault_order_rise_db"] = fault_rise_db(ud, ref)
     return out
-
-
-def _case(ud) -> str:
-    return ud.unit.labels.get("case", ud.unit.id)
-
-
-def _member(case: str) -> str | None:
-    return {
-        "sun": "sun",
-        "planet_sun_side": "planet",
-        "planet_ring_side": "planet",
-        "ring": "ring",
-    }.get(case)
 
 
 def findings(cfg, data: StageData, numbers: dict) -> list[str]:
@@ -92,87 +158,64 @@ def findings(cfg, data: StageData, numbers: dict) -> list[str]:
             "No signal was simulated in this build, so no crack could be looked for in a "
             "signal yet (see Not in this build)."
         ]
-    out = []
-    for (_source, support, sensor), units in _groups(data).items():
-        cols = {_case(u): u for u in units}
-        h = cols.get("healthy")
-        if h is None:
-            continue
-        bits = []
-        for case, u in cols.items():
-            member = _member(case)
-            if member is None:
-                continue
-            std = (
-                u.outputs["statistics"]["residual"]["std"]
-                / h.outputs["statistics"]["residual"]["std"]
-            )
-            rise = max(
-                a["db"] - b["db"]
-                for a, b in zip(
-                    u.outputs["levels"]["faults"][member],
-                    h.outputs["levels"]["faults"][member],
-                    strict=True,
-                )
-            )
-            fm4 = u.outputs["statistics"]["residual"]["kurtosis"]
-            bits.append(
-                f"{case}: residual STD ×{std:.2f}, FM4 {fm4:.2f}, fault orders {rise:+.1f} dB"
-            )
-        if bits:
-            fm4_h = h.outputs["statistics"]["residual"]["kurtosis"]
-            out.append(
-                f"{sensor} signal, {support} support, against healthy (FM4 {fm4_h:.2f}): "
-                + "; ".join(bits)
-                + "."
-            )
-    return out
+    return []
 
 
-def _render_group(rep, key, units, cfg) -> None:
-    import matplotlib.pyplot as plt
+def _shows_figures(units) -> bool:
+    want = units[0].unit.labels.get("figures", "all")
+    return want == "all" or units[0].unit.labels["sensor"] in want.split(",")
 
-    source, support, sensor = key
-    unit = units[0].outputs["measurement"].unit
-    rep.heading(f"{sensor} signal, {support} support ({source} stage)", level=3)
-    cols = {_case(u): u for u in units}
+
+def _tables(rep, units, unit: str) -> None:
+    cols = {column(u): u for u in units}
     for sig, caption in (
-        ("raw", "Raw record (cf. thesis Table 7.1)"),
-        ("residual", "Residual, mesh harmonics removed (cf. Table 7.2; FM4 = kurtosis)"),
+        ("raw", "Raw record (cf. thesis Tables 4.4, 7.1)"),
+        ("residual", "Residual, mesh harmonics removed (cf. Table 7.2; FM4 = its kurtosis)"),
     ):
         rows = [
             [stat] + [c.outputs["statistics"][sig][stat] for c in cols.values()]
             for stat in ("mean", "std", "skewness", "kurtosis", "crest_factor")
         ]
-        rep.table(["statistic", *cols], rows, caption=caption)
-    healthy = cols.get("healthy")
+        rep.table(["statistic", *cols], rows, caption=f"{caption}, {unit}")
+    rows = [
+        [kind] + [c.outputs["statistics"][kind]["kurtosis"] for c in cols.values()]
+        for kind in ("envelope", "am", "pm")
+    ]
+    rep.table(["kurtosis of", *cols], rows, caption="Demodulation (cf. thesis Table 4.5)")
     rows = []
-    for case, u in cols.items():
-        member = _member(case)
-        if member is None:
+    for ud in units:
+        m = member(ud)
+        ref = reference_of(ud, units)
+        if not m:
             continue
-        for lv in u.outputs["levels"]["faults"][member]:
-            ref = (
-                "-"
-                if healthy is None
-                else next(
-                    x["db"]
-                    for x in healthy.outputs["levels"]["faults"][member]
-                    if x["bin_order"] == lv["bin_order"]
-                )
+        for lv in ud.outputs["levels"]["faults"][m]:
+            base = "-" if ref is None else next(
+                x["db"]
+                for x in ref.outputs["levels"]["faults"][m]
+                if x["bin_order"] == lv["bin_order"]
             )
-            rows.append([case, f"{lv['order']:.2f}", lv["bin_order"], lv["db"], ref])
+            rows.append([column(ud), f"{lv['order']:.2f}", lv["bin_order"], lv["db"], base])
     if rows:
         rep.table(
             ["case", "fault order", "bin", "level (dB)", "healthy (dB)"],
             rows,
             caption="RMS spectrum at the fault orders m·fm ± n·f_fault (thesis §7.2.1)",
         )
-    n = len(cols)
+
+
+def _figures(rep, key, units, slug) -> None:
+    import matplotlib.pyplot as plt
+
+    source, group, sensor = key
+    unit = units[0].outputs["measurement"].unit
+    shaft = units[0].outputs["measurement"].shaft
+    zm = units[0].unit.params["analysis"]["mesh_order"]
+    h = units[0].unit.params["analysis"]["mesh_harmonic"]
+    n = len(units)
     fig, axes = plt.subplots(n, 3, figsize=(16, 2.4 * n + 0.8), layout="constrained", squeeze=False)
-    zr = units[0].unit.params["analysis"]["mesh_order"]
-    for row, (case, u) in zip(axes, cols.items(), strict=True):
-        o = u.outputs
+    for row, ud in zip(axes, units, strict=True):
+        o = ud.outputs
+        name = column(ud)
         deg = 360.0 * np.arange(o["angle_record"].size) / o["angle_record"].size
         row[0].plot(deg, o["angle_record"], lw=0.6, label="record")
         row[0].plot(
@@ -181,20 +224,20 @@ def _render_group(rep, key, units, cfg) -> None:
             lw=0.6,
             label="residual (+ mean)",
         )
-        row[0].set_ylabel(f"{case} ({unit})")
+        row[0].set_ylabel(f"{name} ({unit})")
         row[0].legend(fontsize="x-small")
         orders = np.arange(o["spectrum_db"].size)
-        keep = orders <= 3.5 * zr
+        keep = orders <= max(3.5, h + 1.5) * zm
         row[1].plot(orders[keep], o["spectrum_db"][keep], lw=0.6, label="RMS spectrum")
-        member = _member(case)
-        if member:
-            fo = [x["order"] for x in o["levels"]["faults"][member]]
+        m = member(ud)
+        if m:
+            fo = [x["order"] for x in o["levels"]["faults"][m]]
             row[1].plot(
                 fo,
                 [o["spectrum_db"][round(x)] for x in fo],
                 "rv",
                 ms=4,
-                label=f"{member} fault orders",
+                label=f"{m} fault orders",
             )
         row[1].set_ylabel(f"dB re 1 {unit}")
         row[1].legend(fontsize="x-small")
@@ -203,40 +246,36 @@ def _render_group(rep, key, units, cfg) -> None:
         row[2].set_ylabel("modulation (1)")
         row[2].legend(fontsize="x-small")
     for ax, xl in zip(
-        axes[-1], ("carrier angle (deg)", "carrier order", "carrier angle (deg)"), strict=True
+        axes[-1], (f"{shaft} angle (deg)", f"{shaft} order", f"{shaft} angle (deg)"), strict=True
     ):
         ax.set_xlabel(xl)
-    slug = f"diagnostics_{source}_{support}_{sensor}".replace("/", "_")
     rep.figure(
         fig,
         slug,
-        f"{sensor}, {support} support: record and residual, RMS order spectrum "
-        "with the fault orders, AM/PM about the demodulated mesh harmonic, per case",
+        f"{sensor}, {group}: record and residual, RMS order spectrum with the fault orders, "
+        f"AM/PM about mesh harmonic {h} ({h * zm:g} orders), per case",
     )
-    if all("wigner_ville" in u.outputs for u in cols.values()):
-        fig, axes = plt.subplots(
-            1, n, figsize=(4 * n + 1, 3.6), layout="constrained", squeeze=False
-        )
-        maps = {c: np.abs(np.asarray(u.outputs["wigner_ville"].values)) for c, u in cols.items()}
-        top = 10 * np.log10(max(float(m.max()) for m in maps.values()) or 1.0)
-        for ax, (case, u) in zip(axes[0], cols.items(), strict=True):
-            tf = u.outputs["wigner_ville"]
-            with np.errstate(divide="ignore"):
-                db = 10 * np.log10(maps[case])
-            mesh = ax.pcolormesh(
-                360 * tf.time, tf.frequency, db, shading="auto", vmin=top - 60, vmax=top
-            )
-            ax.set_ylim(0, 3 * zr)
-            ax.set_title(case, fontsize=9)
-            ax.set_xlabel("carrier angle (deg)")
-        fig.colorbar(mesh, ax=axes[0].tolist(), label=f"|W| (dB re 1 {unit}²)")
-        axes[0][0].set_ylabel("carrier order")
-        rep.figure(
-            fig,
-            slug + "_wvd",
-            "Pseudo Wigner–Ville distribution of the residual, "
-            "per case (colour: |energy density| in dB, 60 dB range, common scale)",
-        )
+    if not all("wigner_ville" in u.outputs for u in units):
+        return
+    fig, axes = plt.subplots(1, n, figsize=(4 * n + 1, 3.6), layout="constrained", squeeze=False)
+    maps = {column(u): np.abs(np.asarray(u.outputs["wigner_ville"].values)) for u in units}
+    top = 10 * np.log10(max(float(m.max()) for m in maps.values()) or 1.0)
+    for ax, ud in zip(axes[0], units, strict=True):
+        tf = ud.outputs["wigner_ville"]
+        with np.errstate(divide="ignore"):
+            db = 10 * np.log10(maps[column(ud)])
+        mesh = ax.pcolormesh(360 * tf.time, tf.frequency, db, shading="auto", vmin=top - 60, vmax=top)
+        ax.set_ylim(0, max(3, h + 1.5) * zm)
+        ax.set_title(column(ud), fontsize=9)
+        ax.set_xlabel(f"{shaft} angle (deg)")
+    fig.colorbar(mesh, ax=axes[0].tolist(), label=f"|W| (dB re 1 {unit}²)")
+    axes[0][0].set_ylabel(f"{shaft} order")
+    rep.figure(
+        fig,
+        slug + "_wvd",
+        "Pseudo Wigner–Ville distribution of the residual, per case (colour: |energy "
+        "density| in dB, 60 dB range, common scale)",
+    )
 
 
 def render(rep, cfg, data: StageData, numbers: dict) -> None:
@@ -246,20 +285,35 @@ def render(rep, cfg, data: StageData, numbers: dict) -> None:
         return
     s = cfg["sensors"]
     rep.paragraph(
-        f"Each signal is measured at {s['sample_rate']:g} Hz with noise {s['noise']:g} × its "
-        f"STD, speed fluctuation {s['speed_fluctuation']:g} at {s['speed_fluctuation_hz']:g} Hz "
-        f"and a {s['tacho_pulses_per_rev']}-pulse carrier tachometer; the tachometer gives the "
-        f"carrier angle, {cfg['diagnostics.average_revolutions']} revolution(s) are resampled "
-        f"to {cfg['diagnostics.samples_per_rev']} points and analysed."
+        f"Each signal is measured at {s['sample_rate']:g} Hz (the spur signals at "
+        f"{cfg['spur_pair.diagnostics.sample_rate']:g} Hz) with noise {s['noise']:g} × its STD, "
+        f"speed fluctuation {s['speed_fluctuation']:g} at {s['speed_fluctuation_hz']:g} Hz and a "
+        f"{s['tacho_pulses_per_rev']}-pulse tachometer on its reference shaft (the carrier; the "
+        "spur pinion), which gives the angle as on a rig. Planetary signals: "
+        f"{cfg['diagnostics.average_revolutions']} carrier revolution(s) at "
+        f"{cfg['diagnostics.samples_per_rev']} points (the thesis uses one, no TSA), envelope and "
+        f"AM/PM about mesh harmonic {cfg['diagnostics.mesh_harmonic']} ± "
+        f"{cfg['diagnostics.bandwidth_orders'] / 2:g} orders. Spur signals: TSA of "
+        f"{cfg['spur_pair.diagnostics.average_revolutions']} pinion revolutions at "
+        f"{cfg['spur_pair.diagnostics.samples_per_rev']} points, mesh harmonic "
+        f"{cfg['spur_pair.diagnostics.mesh_harmonic']} ± "
+        f"{cfg['spur_pair.diagnostics.bandwidth_orders'] / 2:g} orders (thesis §4.5). Groups "
+        "without figures are tabulated only."
     )
-    for key, units in _groups(data).items():
-        _render_group(rep, key, units, cfg)
+    for key, units in groups(data).items():
+        source, group, sensor = key
+        unit = units[0].outputs["measurement"].unit
+        rep.heading(f"{sensor} signal, {group} ({source} stage)", level=3)
+        _tables(rep, units, unit)
+        if _shows_figures(units):
+            slug = re.sub(r"[^a-z0-9_.-]+", "_", f"diagnostics_{source}_{group}_{sensor}".lower())
+            _figures(rep, key, units, slug)
 
 
 DIAGNOSTICS = Stage(
     name="diagnostics",
     title="Diagnostics",
-    version="1",
+    version="2",
     code=(
         "oxgear.diagnostics",
         "oxgear.study.signals",
@@ -274,4 +328,4 @@ DIAGNOSTICS = Stage(
     description="measures every simulated signal and runs the thesis's diagnostics on it",
 )
 
-__all__ = ["DIAGNOSTICS"]
+__all__ = ["DIAGNOSTICS", "column", "fault_rise_db", "groups", "member", "reference_of"]

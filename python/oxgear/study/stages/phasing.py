@@ -13,6 +13,7 @@ import numpy as np
 
 from .. import model
 from ..phasing import phased_mesh_stiffness
+from ..records import window_tooth
 from ..stage import Stage, StageData, Unit
 
 
@@ -46,18 +47,12 @@ def compute(unit: Unit, inputs) -> dict:
         {m: inputs[m]["curve"] for m in ("sun_planet", "planet_ring")},
         case=p["case"],
         cracked=None if cracked is None else cracked["curve"],
-        window_tooth=1 if cracked is None else _window_tooth(cracked),
+        window_tooth=1 if cracked is None else window_tooth(cracked["curve"]),
         tooth=p.get("tooth", 0),
         planet=p.get("planet", 1),
         revolutions=p["revolutions"],
     )
     return {"tables": tables}
-
-
-def _window_tooth(cracked: dict) -> int:
-    roles = cracked["curve"].cracks
-    (info,) = roles.values()
-    return int(info["tooth"])
 
 
 def summarize(cfg, data: StageData) -> dict:

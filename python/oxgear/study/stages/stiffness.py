@@ -36,7 +36,8 @@ def _gear_kwargs(g: Gear) -> dict:
     return kw
 
 
-def _pair_params(pair: GearPair) -> dict:
+def pair_params(pair: GearPair) -> dict:
+    """A pair as JSON (a unit's params); :func:`build_pair` builds it again."""
     return {
         "driver": _gear_kwargs(pair.driver),
         "driven": _gear_kwargs(pair.driven),
@@ -44,7 +45,9 @@ def _pair_params(pair: GearPair) -> dict:
     }
 
 
-def _build_pair(params: dict) -> GearPair:
+def build_pair(params: dict) -> GearPair:
+    """The pair of :func:`pair_params`."""
+
     def g(kw):
         kw = dict(kw)
         kw["material"] = Material(**kw["material"])
@@ -62,7 +65,7 @@ def _method(cfg) -> dict:
 
 
 def _curve_unit(uid, pair, torque, method, labels, crack=None, role=None) -> Unit:
-    params = {"pair": _pair_params(pair), "torque": torque, **method, "crack": None}
+    params = {"pair": pair_params(pair), "torque": torque, **method, "crack": None}
     if crack is not None:
         tooth, cycles = crack_window(pair.contact_roll_limits, pair.mesh_cycle)
         params["crack"] = {
@@ -136,7 +139,7 @@ def plan(cfg, upstream) -> list[Unit]:
 
 def compute(unit: Unit, inputs) -> dict:
     p = unit.params
-    pair = _build_pair(p["pair"])
+    pair = build_pair(p["pair"])
     ppc = p["positions_per_cycle"]
     c = p["crack"]
     if c is None:
@@ -365,4 +368,4 @@ STIFFNESS = Stage(
     description="mesh stiffness of the sun-planet, planet-ring and spur pairs, healthy and cracked",
 )
 
-__all__ = ["STIFFNESS"]
+__all__ = ["STIFFNESS", "build_pair", "pair_params"]
