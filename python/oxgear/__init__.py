@@ -4,7 +4,7 @@ The public names below are a stable contract (see docs/architecture.md); the num
 run in the Rust engine ``oxgear._oxgear``.
 """
 
-from . import diagnostics, dynamics, errors, fe, thesis
+from . import diagnostics, dynamics, errors, fe, predictive, thesis
 from ._oxgear import __version__
 from .errors import (
     AssemblyError,
@@ -76,6 +76,7 @@ __all__ = [
     "dynamics",
     "errors",
     "fe",
+    "predictive",
     "thesis",
 ]
 __all__ += ["MeshStiffness", "MethodNotImplementedError", "iso6336", "mesh_stiffness"]
