@@ -23,7 +23,12 @@ LENGTHS = [1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3, 7e-3, 8e-3]
 def main(out=".", workers=0):
     out = Path(out)
     cfg = StudyConfig.default().with_values(
-        {"cracks.cases": ["healthy", "sun", "planet_sun_side"], "spur_pair.enabled": False}
+        {
+            "cracks.cases": ["healthy", "sun", "planet_sun_side"],
+            "spur_pair.enabled": False,
+            # Stiffness only: the sweep reads the stiffness losses.
+            "dynamics.enabled": False,
+        }
     )
     ex = ProcessPoolExecutor(workers) if workers > 1 else None
     try:

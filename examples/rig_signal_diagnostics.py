@@ -37,11 +37,11 @@ def synthetic(crack: bool, revs=6, per_rev=20_000) -> SensorSignal:
 def main(out="."):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    ps = thesis.planetary_set()
+    o = thesis.planetary_set().orders()
     settings = AnalysisSettings(
         mesh_order=99,
         n_planets=3,
-        orders=ps.orders().as_dict(),
+        fault_orders={m: getattr(o, f"{m}_fault") for m in ("sun", "planet", "ring")},
         samples_per_rev=4096,
         average_revolutions=1,
     )

@@ -94,7 +94,11 @@ def test_outputs_must_be_results_arrays_or_json(tmp_path):
 
 
 def _small(**changes):
-    base = {"spur_pair.enabled": False, "cracks.cases": ["healthy", "sun", "ring"]}
+    base = {
+        "spur_pair.enabled": False,
+        "dynamics.enabled": False,
+        "cracks.cases": ["healthy", "sun", "ring"],
+    }
     return st.StudyConfig.default().with_values(base | changes)
 
 

@@ -58,8 +58,8 @@ def test_report_section_and_rerender(result):
     assert "RMS spectrum at the fault orders" in md
     figs = {p.name for p in (result.out_dir / "figures").glob("diagnostics_*.png")}
     assert figs == {
-        "diagnostics_synthetic_uniform_torsional.png",
-        "diagnostics_synthetic_uniform_torsional_wvd.png",
+        "diagnostics_synthetic_uniform_support_torsional.png",
+        "diagnostics_synthetic_uniform_support_torsional_wvd.png",
     }
 
 

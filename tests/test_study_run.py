@@ -72,8 +72,14 @@ def test_report_reads_top_to_bottom(study):
     ]
     pos = [md.index(h) for h in order]
     assert pos == sorted(pos)
-    assert "Planetary time-domain dynamics (dynamics)" in md
-    assert "No stage in this build simulates a signal" in md
+    for heading in (
+        "## Spur-pair dynamics",
+        "## Planetary dynamics",
+        "## Flexible ring and rim transducers",
+        "## Planet and sun separation",
+    ):
+        assert heading in md
+    assert "No stage in this build simulates a signal" not in md
     html = r.report_html.read_text()
     for src in re.findall(r"<img src='([^']+)'", html):
         assert (r.out_dir / src).is_file()

@@ -29,8 +29,9 @@ def source(revs=4, per_rev=8000, speed=True):
 
 
 def settings(**kw):
-    ps = thesis.planetary_set()
-    return AnalysisSettings(mesh_order=99, n_planets=3, orders=ps.orders().as_dict(), **kw)
+    o = thesis.planetary_set().orders()
+    faults = {m: getattr(o, f"{m}_fault") for m in ("sun", "planet", "ring")}
+    return AnalysisSettings(mesh_order=99, n_planets=3, fault_orders=faults, **kw)
 
 
 def test_tachometer_edges_mark_the_revolutions():

@@ -18,6 +18,7 @@ def _base():
     return st.StudyConfig.default().with_values(
         {
             "spur_pair.enabled": False,
+            "dynamics.enabled": False,
             "cracks.cases": ["healthy", "sun", "ring"],
             "stiffness.positions_per_cycle": 24,
         }

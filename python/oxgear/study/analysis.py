@@ -72,7 +72,9 @@ class AnalysisSettings:
         )
 
     @classmethod
-    def for_spur(cls, diagnostics: dict, pinion_teeth: int, fault_sidebands: int) -> AnalysisSettings:
+    def for_spur(
+        cls, diagnostics: dict, pinion_teeth: int, fault_sidebands: int
+    ) -> AnalysisSettings:
         """The spur-pair signals (pinion orders, thesis §4.5): the study's
         ``[spur_pair.diagnostics]`` table; a cracked pinion tooth meshes once per
         revolution (fault order 1)."""

@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..report import Report
+from . import verdicts
 from .config import StudyConfig
 from .pipeline import PlannedStage
 from .stage import StageData
@@ -56,7 +57,9 @@ def _simulated(rep: Report, cfg: StudyConfig, numbers: dict) -> None:
         [
             "sensors",
             ("torsional, " if s["torsional"] else "")
-            + f"ring transducers at {', '.join(f'{a:g}°' for a in s['ring_transducers_deg'])}; "
+            + "ring transducers at ring teeth "
+            + ", ".join(f"{a:g}" for a in s["ring_transducer_teeth"])
+            + "; "
             f"{s['sample_rate']:g} Hz, noise {s['noise']:g}, speed fluctuation "
             f"{s['speed_fluctuation']:g}",
         ],
@@ -142,13 +145,19 @@ def render_report(
     _simulated(rep, cfg, numbers)
     _pipeline_table(rep, stages, planned)
     found = [f for d in stages.values() for f in d.stage.findings(cfg, d, numbers)]
-    if found:
+    cracks = verdicts.findings(cfg, stages)
+    if found or cracks:
         rep.heading("What was found")
         rep.bullets(found)
+        if cracks:
+            rep.heading("How each crack shows", level=3)
+            rep.bullets(cracks)
+        verdicts.render_detectability(rep, cfg, stages)
     _not_in_build(rep, cfg, planned)
     for data in stages.values():
         if data.stage.render is not None:
             data.stage.render(rep, cfg, data, numbers)
+    verdicts.render_thesis(rep, cfg, stages)
     rep.heading("Key numbers")
     rep.table(
         ["key", "value"],

@@ -81,6 +81,12 @@ SUPPORT_FIELDS = {
 
 SPUR_DYNAMICS = Table(
     {
+        "enabled": Field(
+            "bool",
+            True,
+            "simulate the planetary drive line, the ring and their signals (false: geometry "
+            "and stiffness only)",
+        ),
         "crack_tooth": Field(
             "int",
             11,
@@ -163,6 +169,12 @@ SPUR_DIAGNOSTICS = Table(
 
 DYNAMICS = Table(
     {
+        "enabled": Field(
+            "bool",
+            True,
+            "simulate the planetary drive line, the ring and their signals (false: geometry "
+            "and stiffness only)",
+        ),
         "transient_revolutions": _revolutions(2, "start-up discarded", 0, "carrier"),
         "revolutions": _revolutions(2, "steady state recorded", 1, "carrier"),
         "time_step": Field("float", 1e-5, "integration time step", "s", lo=0.0, lo_open=True),

@@ -29,9 +29,7 @@ STATS = ("mean", "std", "skewness", "kurtosis", "crest_factor")
 def _pick(units, **labels) -> dict:
     """Outputs by case of the units whose labels match."""
     return {
-        lab["case"]: out
-        for lab, out in units
-        if all(lab.get(k) == v for k, v in labels.items())
+        lab["case"]: out for lab, out in units if all(lab.get(k) == v for k, v in labels.items())
     }
 
 

@@ -11,18 +11,48 @@ CASES = ("healthy", "sun", "planet_sun_side", "planet_ring_side", "ring")
 #: Table 4.4: statistics of the spur signals, cracked pinion, flexible bearings,
 #: (signal, model) → statistic → value.
 TABLE_4_4 = {
-    ("gear_y_velocity", "I"): {"mean": 0.0, "std": 0.0100, "skewness": -0.07, "kurtosis": 4.56,
-                               "crest_factor": 7.39},
-    ("gear_y_velocity", "II"): {"mean": 0.0, "std": 0.0127, "skewness": 0.11, "kurtosis": 4.22,
-                                "crest_factor": 7.51},
-    ("pinion_speed", "I"): {"mean": 114.14, "std": 0.1389, "skewness": 0.04, "kurtosis": 3.21,
-                            "crest_factor": 5.99},
-    ("pinion_speed", "II"): {"mean": 114.14, "std": 0.1815, "skewness": -0.13, "kurtosis": 3.11,
-                             "crest_factor": 6.88},
-    ("transmission_error", "I"): {"mean": 0.05, "std": 2.6e-5, "skewness": 0.31, "kurtosis": 4.83,
-                                  "crest_factor": 7.02},
-    ("transmission_error", "II"): {"mean": 0.05, "std": 3.2e-5, "skewness": 0.15,
-                                   "kurtosis": 4.51, "crest_factor": 7.04},
+    ("gear_y_velocity", "I"): {
+        "mean": 0.0,
+        "std": 0.0100,
+        "skewness": -0.07,
+        "kurtosis": 4.56,
+        "crest_factor": 7.39,
+    },
+    ("gear_y_velocity", "II"): {
+        "mean": 0.0,
+        "std": 0.0127,
+        "skewness": 0.11,
+        "kurtosis": 4.22,
+        "crest_factor": 7.51,
+    },
+    ("pinion_speed", "I"): {
+        "mean": 114.14,
+        "std": 0.1389,
+        "skewness": 0.04,
+        "kurtosis": 3.21,
+        "crest_factor": 5.99,
+    },
+    ("pinion_speed", "II"): {
+        "mean": 114.14,
+        "std": 0.1815,
+        "skewness": -0.13,
+        "kurtosis": 3.11,
+        "crest_factor": 6.88,
+    },
+    ("transmission_error", "I"): {
+        "mean": 0.05,
+        "std": 2.6e-5,
+        "skewness": 0.31,
+        "kurtosis": 4.83,
+        "crest_factor": 7.02,
+    },
+    ("transmission_error", "II"): {
+        "mean": 0.05,
+        "std": 3.2e-5,
+        "skewness": 0.15,
+        "kurtosis": 4.51,
+        "crest_factor": 7.04,
+    },
 }
 
 #: Table 4.5 and §4.5: kurtosis of the envelope, AM and PM about the 5th mesh harmonic
@@ -56,8 +86,11 @@ TABLE_7_2 = {
 #: §7.2.1: RMS levels (dB) of the carrier speed at fault orders: case → [(order as
 #: printed, exact order, faulty dB, healthy dB)]; the 2nd mesh harmonic per case.
 FAULT_LEVELS = {
-    "sun": [(170, 198 - 2 * 3 * 99 / 21, -38.654, -47.85), (184, 198 - 3 * 99 / 21, -35.39, -40.23),
-            (212, 198 + 3 * 99 / 21, -36.897, -54.0559)],
+    "sun": [
+        (170, 198 - 2 * 3 * 99 / 21, -38.654, -47.85),
+        (184, 198 - 3 * 99 / 21, -35.39, -40.23),
+        (212, 198 + 3 * 99 / 21, -36.897, -54.0559),
+    ],
     "planet_sun_side": [(201, 198 + 99 / 39, -42.457, -46.7171)],
     "planet_ring_side": [(201, 198 + 99 / 39, -44.2651, -46.7171)],
     "ring": [(201, 201.0, -41.7633, -46.6229)],
@@ -74,8 +107,12 @@ SEPARATION = {
 
 #: §7.3.1: the pin support's torsional signal: the 1st mesh harmonic (dB) per case
 #: (healthy, sun, planet sun side, ring) and the fault-order levels as printed.
-PINS_MESH_1_DB = {"healthy": -31.9559, "sun": -33.0369, "planet_sun_side": -32.8358,
-                  "ring": -32.8673}
+PINS_MESH_1_DB = {
+    "healthy": -31.9559,
+    "sun": -33.0369,
+    "planet_sun_side": -32.8358,
+    "ring": -32.8673,
+}
 PINS_FAULT_LEVELS = {
     "sun": [(113, 99 + 3 * 99 / 21, -45.7252, -56.9269)],
     "planet_sun_side": [(101, 99 + 99 / 39, -58.2498, -48.6849)],
@@ -83,13 +120,29 @@ PINS_FAULT_LEVELS = {
 
 #: §2.6 detectability: (signal, support) → case → verdict.
 DETECTABILITY = {
-    ("torsional", "uniform"): {"sun": "yes", "planet_sun_side": "yes (best)",
-                               "planet_ring_side": "weak", "ring": "no"},
-    ("ring transducer", "uniform"): {"sun": "yes", "planet_sun_side": "yes",
-                                     "planet_ring_side": "marginal", "ring": "not reported"},
-    ("torsional", "pins"): {"sun": "weak", "planet_sun_side": "weak",
-                            "planet_ring_side": "not run", "ring": "no"},
+    ("torsional", "uniform"): {
+        "sun": "yes",
+        "planet_sun_side": "yes (best)",
+        "planet_ring_side": "weak",
+        "ring": "no",
+    },
+    ("ring transducer", "uniform"): {
+        "sun": "yes",
+        "planet_sun_side": "yes",
+        "planet_ring_side": "marginal",
+        "ring": "not reported",
+    },
+    ("torsional", "pins"): {
+        "sun": "weak",
+        "planet_sun_side": "weak",
+        "planet_ring_side": "not run",
+        "ring": "no",
+    },
     ("ring transducer", "pins"): dict.fromkeys(CASES[1:], "not run"),
-    ("sun probe", "uniform"): {"sun": "-", "planet_sun_side": "-", "planet_ring_side": "-",
-                               "ring": "yes"},
+    ("sun probe", "uniform"): {
+        "sun": "-",
+        "planet_sun_side": "-",
+        "planet_ring_side": "-",
+        "ring": "yes",
+    },
 }

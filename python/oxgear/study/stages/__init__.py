@@ -12,12 +12,25 @@ from __future__ import annotations
 
 from ..pipeline import Pipeline, PlannedStage
 from .diagnostics import DIAGNOSTICS
+from .dynamics import DYNAMICS
 from .geometry import GEOMETRY
 from .phasing import PHASING
+from .ring import RING
+from .separation import SEPARATION
+from .spur_dynamics import SPUR_DYNAMICS
 from .stiffness import STIFFNESS
 
 #: The stages of this build, in execution order.
-DEFAULT_STAGES = (GEOMETRY, STIFFNESS, PHASING, DIAGNOSTICS)
+DEFAULT_STAGES = (
+    GEOMETRY,
+    STIFFNESS,
+    PHASING,
+    SPUR_DYNAMICS,
+    DYNAMICS,
+    RING,
+    SEPARATION,
+    DIAGNOSTICS,
+)
 
 #: Stages of the thesis chain not in this build yet.
 PLANNED_STAGES = (
@@ -26,23 +39,6 @@ PLANNED_STAGES = (
         "FE contact mesh stiffness",
         'stiffness.method = "fe": the FE contact solution (thesis Ch. 3, 5) in place of '
         'the analytical curves, through oxgear.mesh_stiffness(method="fe")',
-    ),
-    PlannedStage(
-        "dynamics",
-        "Planetary time-domain dynamics",
-        "the carrier speed (torsional signal, thesis §7.2.1) and the ring-planet forces for "
-        "every crack case, from the per-planet stiffness tables",
-    ),
-    PlannedStage(
-        "ring",
-        "Flexible ring and transducer",
-        "the ring transducer signals (thesis §7.2.2) on the uniform and the pin support, "
-        "and the pin-modulated ring-planet stiffness (orders 11 and 33)",
-    ),
-    PlannedStage(
-        "spur_dynamics",
-        "Spur pair dynamics (Model I / II)",
-        "thesis Tables 4.4/4.5 from the spur pair's K(θ, Δd) table",
     ),
 )
 

@@ -26,6 +26,7 @@ import re
 import numpy as np
 
 from ..analysis import AnalysisSettings, analyze
+from ..detectability import indicators, seen_by
 from ..signals import RigOptions, measure
 from ..stage import Stage, StageData, Unit
 from .dynamics import member_of
@@ -104,7 +105,8 @@ def groups(data: StageData) -> dict[tuple, list]:
     out: dict[tuple, list] = {}
     for ud in data.units:
         lab = ud.unit.labels
-        key = (lab["source"], lab.get("group", lab.get("support", "-")), lab["sensor"])
+        group = lab.get("group") or (f"{lab['support']} support" if "support" in lab else "-")
+        key = (lab["source"], group, lab["sensor"])
         out.setdefault(key, []).append(ud)
     return out
 
@@ -149,6 +151,8 @@ def summarize(cfg, data: StageData) -> dict:
             ref = reference_of(ud, units)
             if ref is not None and member(ud):
                 out[f"{ud.unit.id.replace('/', '.')}.fault_order_rise_db"] = fault_rise_db(ud, ref)
+                ind = indicators(ud.outputs, ref.outputs, member(ud))
+                out[f"{ud.unit.id.replace('/', '.')}.seen_by"] = seen_by(ind, cfg["detectability"])
     return out
 
 
@@ -189,10 +193,14 @@ def _tables(rep, units, unit: str) -> None:
         if not m:
             continue
         for lv in ud.outputs["levels"]["faults"][m]:
-            base = "-" if ref is None else next(
-                x["db"]
-                for x in ref.outputs["levels"]["faults"][m]
-                if x["bin_order"] == lv["bin_order"]
+            base = (
+                "-"
+                if ref is None
+                else next(
+                    x["db"]
+                    for x in ref.outputs["levels"]["faults"][m]
+                    if x["bin_order"] == lv["bin_order"]
+                )
             )
             rows.append([column(ud), f"{lv['order']:.2f}", lv["bin_order"], lv["db"], base])
     if rows:
@@ -206,13 +214,23 @@ def _tables(rep, units, unit: str) -> None:
 def _figures(rep, key, units, slug) -> None:
     import matplotlib.pyplot as plt
 
-    source, group, sensor = key
+    _source, group, sensor = key
     unit = units[0].outputs["measurement"].unit
     shaft = units[0].outputs["measurement"].shaft
     zm = units[0].unit.params["analysis"]["mesh_order"]
     h = units[0].unit.params["analysis"]["mesh_harmonic"]
     n = len(units)
-    fig, axes = plt.subplots(n, 3, figsize=(16, 2.4 * n + 0.8), layout="constrained", squeeze=False)
+    height = 2.5 * n + 0.9
+    fig, axes = plt.subplots(n, 3, figsize=(16, height), squeeze=False)
+    # Fixed margins: the constrained layout of a grid this size costs more than drawing it.
+    fig.subplots_adjust(
+        left=0.06,
+        right=0.99,
+        top=1 - 0.25 / height,
+        bottom=0.75 / height,
+        wspace=0.22,
+        hspace=0.55,
+    )
     for row, ud in zip(axes, units, strict=True):
         o = ud.outputs
         name = column(ud)
@@ -245,10 +263,12 @@ def _figures(rep, key, units, slug) -> None:
         row[2].plot(deg, 1.0 + o["pm"], lw=0.7, label="1 + PM (rad)")
         row[2].set_ylabel("modulation (1)")
         row[2].legend(fontsize="x-small")
-    for ax, xl in zip(
-        axes[-1], (f"{shaft} angle (deg)", f"{shaft} order", f"{shaft} angle (deg)"), strict=True
-    ):
-        ax.set_xlabel(xl)
+    for row in axes:
+        for ax, xl in zip(
+            row, (f"{shaft} angle (deg)", f"{shaft} order", f"{shaft} angle (deg)"), strict=True
+        ):
+            ax.set_xlabel(xl, fontsize="small")
+            ax.grid(alpha=0.3)
     rep.figure(
         fig,
         slug,
@@ -264,12 +284,25 @@ def _figures(rep, key, units, slug) -> None:
         tf = ud.outputs["wigner_ville"]
         with np.errstate(divide="ignore"):
             db = 10 * np.log10(maps[column(ud)])
-        mesh = ax.pcolormesh(360 * tf.time, tf.frequency, db, shading="auto", vmin=top - 60, vmax=top)
-        ax.set_ylim(0, max(3, h + 1.5) * zm)
+        fmax = max(3, h + 1.5) * zm
+        rows = np.asarray(tf.frequency) <= fmax
+        f = np.asarray(tf.frequency)[rows]
+        # An image (not a mesh of quads): the maps are on regular grids, and drawing
+        # them as images is ~10x faster.
+        mesh = ax.imshow(
+            db[rows],
+            origin="lower",
+            aspect="auto",
+            extent=(0.0, 360.0, float(f[0]), float(f[-1])),
+            vmin=top - 60,
+            vmax=top,
+            interpolation="nearest",
+        )
+        ax.set_ylim(0, fmax)
         ax.set_title(column(ud), fontsize=9)
         ax.set_xlabel(f"{shaft} angle (deg)")
+        ax.set_ylabel(f"{shaft} order")
     fig.colorbar(mesh, ax=axes[0].tolist(), label=f"|W| (dB re 1 {unit}²)")
-    axes[0][0].set_ylabel(f"{shaft} order")
     rep.figure(
         fig,
         slug + "_wvd",

@@ -61,9 +61,14 @@ def _load_coefficient(cfg) -> float:
 
 
 def plan(cfg, upstream) -> list[Unit]:
+    if not cfg["dynamics.enabled"]:
+        return []
     signals = tuple(
         name
-        for name, on in (("torsional", cfg["sensors.torsional"]), ("sun_probe", cfg["sensors.sun_probe"]))
+        for name, on in (
+            ("torsional", cfg["sensors.torsional"]),
+            ("sun_probe", cfg["sensors.sun_probe"]),
+        )
         if on
     )
     base = {
@@ -157,9 +162,7 @@ def _engagements_per_rev(pm, healthy_pm, ps, case) -> float:
     per_rev = zr * 64
     theta = np.arange(revs * per_rev) * (2 * math.pi / per_rev)
     key = "sun" if site.mesh == "sun_planet" else "ring"
-    below = pm.mesh_stiffness_at(theta)[key] < healthy_pm.mesh_stiffness_at(theta)[key] * (
-        1 - 1e-9
-    )
+    below = pm.mesh_stiffness_at(theta)[key] < healthy_pm.mesh_stiffness_at(theta)[key] * (1 - 1e-9)
     starts = below & ~np.roll(below, 1, axis=0)
     return float(starts.sum() / revs)
 
@@ -273,7 +276,7 @@ def _speed_figure(rep, cfg, units, support) -> None:
         ax.set_ylabel("carrier speed (rad/s)")
         ax.legend(fontsize="x-small", loc="upper right")
         ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("carrier angle (deg), first steady revolution")
+        ax.set_xlabel("carrier angle (deg), first steady revolution", fontsize="small")
     rep.figure(
         fig,
         f"dynamics_{support}_carrier_speed",

@@ -42,11 +42,18 @@ def plan(cfg, upstream) -> list[Unit]:
     for du in upstream.get("dynamics", []):
         support = du.labels["support"]
         if support == "uniform":
-            held = {"kind": "foundation", "radial": s["foundation_radial"],
-                    "tangential": s["foundation_tangential"]}
+            held = {
+                "kind": "foundation",
+                "radial": s["foundation_radial"],
+                "tangential": s["foundation_tangential"],
+            }
         else:
-            held = {"kind": "pins", "count": s["pins"], "stiffness": s["pin_stiffness"],
-                    "first_tooth": s["first_pin_tooth"]}
+            held = {
+                "kind": "pins",
+                "count": s["pins"],
+                "stiffness": s["pin_stiffness"],
+                "first_tooth": s["first_pin_tooth"],
+            }
         virtual = cfg["ring.virtual_transducers"] and support == "uniform"
         units.append(
             Unit(
@@ -95,9 +102,7 @@ def compute(unit: Unit, inputs) -> dict:
     q = p["ring"]["quantity"]
     sensors = [RingSensor(360.0 * t / zr, q, name=sensor_name(t)) for t in p["teeth"]]
     n_virtual = max(ps.sun.teeth, ps.planet.teeth) if p["virtual"] else 0
-    virtual = [
-        RingSensor(360.0 * k / zr, q, name=f"virtual{k}") for k in range(n_virtual)
-    ]
+    virtual = [RingSensor(360.0 * k / zr, q, name=f"virtual{k}") for k in range(n_virtual)]
     forces = inputs["drive"]["forces"]
     out_r = ring.simulate(RingLoads.from_planetary(forces), sensors + virtual)
     start = steady_start(out_r.carrier_angle, p["transient_revolutions"])
@@ -212,8 +217,10 @@ def render(rep, cfg, data: StageData, numbers: dict) -> None:
         )
     rep.table(
         ["support", "case", "lowest mode (Hz)"]
-        + [f"p-p tooth {t:g} ({QUANTITIES[cfg['ring.quantity']]})"
-           for t in cfg["sensors.ring_transducer_teeth"]],
+        + [
+            f"p-p tooth {t:g} ({QUANTITIES[cfg['ring.quantity']]})"
+            for t in cfg["sensors.ring_transducer_teeth"]
+        ],
         rows,
         caption="Peak-to-peak transducer readings over the steady revolutions (thesis §7.3.2: "
         "sensor 8 about twice sensor 1 on pins)",

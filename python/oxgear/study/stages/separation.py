@@ -20,6 +20,7 @@ import numpy as np
 from ... import diagnostics as dx
 from .. import model
 from ..analysis import AnalysisSettings, analyze_record
+from ..detectability import indicators, seen_by
 from ..stage import Stage, StageData, Unit
 
 MEMBERS = ("planet", "sun")
@@ -98,6 +99,14 @@ def summarize(cfg, data: StageData) -> dict:
             for sig in ("residual", "envelope", "am", "pm"):
                 out[f"{key}.{m}.{sig}.kurtosis"] = st[sig]["kurtosis"]
             out[f"{key}.{m}.mesh_harmonic_2_db"] = ud.outputs[m]["levels"]["mesh"]["2"]
+    healthy = next((u for u in data.units if u.unit.labels["case"] == "healthy"), None)
+    for ud in data.units if healthy is not None else []:
+        if ud is healthy:
+            continue
+        key = ud.unit.id.replace("/", ".")
+        for m in MEMBERS:
+            ind = indicators(ud.outputs[m], healthy.outputs[m], m)
+            out[f"{key}.{m}.seen_by"] = seen_by(ind, cfg["detectability"])
     return out
 
 

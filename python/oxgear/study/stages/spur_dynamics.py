@@ -56,11 +56,15 @@ def plan(cfg, upstream) -> list[Unit]:
     for kb in d["bearing_stiffness"]:
         for m in d["models"]:
             for case in cases:
-                needs = {f"healthy{i}": ("stiffness", f"spur_pair/offset{i}/healthy")
-                         for i in range(len(offsets))}
+                needs = {
+                    f"healthy{i}": ("stiffness", f"spur_pair/offset{i}/healthy")
+                    for i in range(len(offsets))
+                }
                 if case == "cracked":
-                    needs |= {f"cracked{i}": ("stiffness", f"spur_pair/offset{i}/cracked")
-                              for i in range(len(offsets))}
+                    needs |= {
+                        f"cracked{i}": ("stiffness", f"spur_pair/offset{i}/cracked")
+                        for i in range(len(offsets))
+                    }
                 params = {
                     "pair": pair_params(pair),
                     "offsets": offsets,
@@ -184,8 +188,10 @@ def summarize(cfg, data: StageData) -> dict:
 
 
 def findings(cfg, data: StageData, numbers: dict) -> list[str]:
-    units = {(u.unit.labels["bearings"], u.unit.labels["model"], u.unit.labels["case"]): u
-             for u in data.units}
+    units = {
+        (u.unit.labels["bearings"], u.unit.labels["model"], u.unit.labels["case"]): u
+        for u in data.units
+    }
     out = []
     for kb in cfg["spur_pair.dynamics.bearing_stiffness"]:
         row = {m: units.get((repr(kb), m, "cracked")) for m in ("I", "II")}
