@@ -1,5 +1,6 @@
 """A study from a TOML definition with overrides, run into a report folder: the
-thesis set with a 3 mm crack, only the healthy and sun cases.
+thesis set with a 3 mm crack, only the healthy and sun cases on the uniform support,
+through the dynamics to the diagnostics of the torsional and one ring signal.
 
 Run: ``python examples/run_study.py [output folder]`` then open report.html.
 """
@@ -16,6 +17,13 @@ cases = ["healthy", "sun"]
 length = 3e-3
 [spur_pair]
 enabled = false
+[supports]
+cases = ["uniform"]
+[dynamics]
+transient_revolutions = 1
+revolutions = 1
+[sensors]
+ring_transducer_teeth = [0.0]
 """
 
 
@@ -27,6 +35,7 @@ def main(out="."):
         "geometry.carrier_speed",
         "stiffness.sun_planet.sun.max_loss",
         "phasing.sun.sun_planet.passages_per_rev",
+        "diagnostics.dynamics.uniform.sun.torsional.seen_by",
     ):
         print(f"{key} = {result[key]}")
     return result

@@ -50,7 +50,18 @@ def _chromium(tmp_path, *args):
 def report(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("html")
     cfg = st.StudyConfig.default().with_values(
-        {"stiffness.positions_per_cycle": 24, "spur_pair.center_distance_offsets": [0.0]}
+        {
+            "stiffness.positions_per_cycle": 24,
+            "cracks.cases": ["healthy", "sun", "planet_sun_side"],
+            "spur_pair.center_distance_offsets": [0.0],
+            "spur_pair.dynamics.bearing_stiffness": [1e6],
+            "spur_pair.dynamics.models": ["II"],
+            "spur_pair.dynamics.revolutions": 2,
+            "spur_pair.diagnostics.average_revolutions": 2,
+            "dynamics.transient_revolutions": 1,
+            "dynamics.revolutions": 1,
+            "sensors.ring_transducer_teeth": [0.0],
+        }
     )
     return st.run(cfg, tmp / "out", cache=tmp / "cache").report_html
 

@@ -13,7 +13,7 @@ import math
 
 from . import thesis_tables as tt
 from . import thesis_values as tv
-from .detectability import indicators, seen_by
+from .detectability import METHODS, indicators, seen_by
 
 __all__ = ["detectability_rows", "findings", "render_detectability", "render_thesis"]
 
@@ -117,26 +117,56 @@ def _cell(row) -> str:
     return ours if row["thesis"] is None else f"{ours} (thesis: {row['thesis']})"
 
 
+def _family(row) -> str:
+    sensor = row["sensor"]
+    if sensor.startswith("tooth"):
+        return "ring transducers"
+    if sensor.startswith("separated"):
+        return "separated from the ring transducer (uniform support)"
+    return {"torsional": "torsional signal", "sun_probe": "sun displacement probe"}.get(
+        sensor, sensor
+    )
+
+
+def _short_methods(methods) -> str:
+    return ", ".join(SHORT[m] for m in methods) if methods else "not seen"
+
+
 def findings(cfg, stages: dict) -> list[str]:
-    """One sentence per crack case: the signals that show it and by which methods."""
-    rows = [r for r in detectability_rows(cfg, stages) if r["source"] != "spur_dynamics"]
+    """One sentence per crack case: the signals that show it, per support, and by
+    which methods (abbreviated as in the detectability table)."""
+    rows = detectability_rows(cfg, stages)
+    planetary = [r for r in rows if r["source"] != "spur_dynamics"]
     out = []
     for case in cfg["cracks.cases"]:
-        mine = [r for r in rows if r["case"] == case]
+        mine = [r for r in planetary if r["case"] == case]
         if not mine:
             continue
-        seen = [r for r in mine if r["seen_by"]]
-        unseen = [r for r in mine if not r["seen_by"]]
-        bits = [f"{r['signal']}, {r['group']} ({', '.join(r['seen_by'])})" for r in seen]
-        text = f"The {CASE_TEXT[case]} is seen by " + ("; ".join(bits) if bits else "no signal")
-        if unseen:
-            text += "; not by " + ", ".join(f"{r['signal']} ({r['group']})" for r in unseen)
-        out.append(text + ".")
-    spur = [r for r in detectability_rows(cfg, stages) if r["source"] == "spur_dynamics"]
+        parts = []
+        for fam in dict.fromkeys(_family(r) for r in mine):
+            rs = [r for r in mine if _family(r) == fam]
+            bits = []
+            for grp in dict.fromkeys(r["group"] for r in rs):
+                g = [r for r in rs if r["group"] == grp]
+                where = grp.replace(" support", "")
+                if fam == "ring transducers":
+                    seen = [r for r in g if r["seen_by"]]
+                    methods = [m for m in METHODS if any(m in r["seen_by"] for r in seen)]
+                    bits.append(
+                        f"{where} {len(seen)} of {len(g)} positions"
+                        + (f" ({_short_methods(methods)})" if seen else "")
+                    )
+                elif fam.startswith("separated"):
+                    bits += [f"{r['member']} {_short_methods(r['seen_by'])}" for r in g]
+                else:
+                    bits += [f"{where} {_short_methods(r['seen_by'])}" for r in g]
+            parts.append(f"{fam}: " + "; ".join(bits))
+        out.append(f"{CASE_TEXT[case].capitalize()}: " + " · ".join(parts) + ".")
+    spur = [r for r in rows if r["source"] == "spur_dynamics"]
     if spur:
         seen = sorted({f"{r['sensor']} (Model {r['model']})" for r in spur if r["seen_by"]})
         out.append(
-            "The cracked spur pinion is seen by "
+            "Cracked spur pinion: seen by "
             + (", ".join(seen) if seen else "no signal")
             + " (TSA of the pinion revolutions; thesis §4.5)."
         )
