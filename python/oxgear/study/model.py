@@ -158,6 +158,14 @@ def carrier_speed(values: dict) -> float:
     return math.sqrt(op["input_torque"] * ratio / op["load_coefficient"])
 
 
+def fe_available() -> bool:
+    """Whether ``oxgear.mesh_stiffness(method="fe")`` is part of this build (the FE
+    contact stiffness registers itself in ``oxgear.stiffness.METHODS``)."""
+    from .. import stiffness
+
+    return stiffness.METHODS["fe"] is not getattr(stiffness, "_fe_not_available", None)
+
+
 def _try(issues: list[Issue], key: str, fn):
     try:
         with warnings.catch_warnings():
@@ -207,6 +215,15 @@ def check(values: dict) -> list[Issue]:
     c = values["cracks"]
     pairs = {"sun_planet": ps.sun_planet, "planet_ring": ps.planet_ring}
     method_is_analytic = values["stiffness"]["method"] == "analytic"
+    if not method_is_analytic and not fe_available():
+        issues.append(
+            Issue(
+                "stiffness.method",
+                ' = "fe": the finite-element mesh stiffness is not part of this build yet; '
+                'use "analytic" (potential energy) meanwhile',
+            )
+        )
+        return issues
     for case, site in CRACK_SITES.items():
         own = c[case]
         if own["tooth"] >= teeth[site.member]:
