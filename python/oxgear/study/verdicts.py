@@ -187,8 +187,9 @@ def render_detectability(rep, cfg, stages: dict) -> None:
         "kurtosis) and the kurtosis of the envelope (env), AM and PM change by more than "
         f"{t['kurtosis_change']:g} either way (the [detectability] table). In brackets the "
         "thesis's verdict (its §7 summary) where it gives one. A noise-free simulation shows "
-        "every physical change: with sensors.noise > 0 the table shows what survives the "
-        "measurement noise."
+        "every physical change: with sensors.noise > 0 (a fraction of each signal's own STD, "
+        "also on the separation's virtual transducers) the table shows what survives the "
+        "measurement noise; docs/validation.md compares it with the thesis."
     )
     planetary = [r for r in rows if r["source"] != "spur_dynamics"]
     cases = [c for c in cfg["cracks.cases"] if c != "healthy"]

@@ -41,6 +41,8 @@ def plan(cfg, upstream) -> list[Unit]:
                     "planet": planet,
                     "samples_per_tooth": ru.params["samples_per_tooth"],
                     "fault_sidebands": cfg["diagnostics.fault_sidebands"],
+                    "noise": cfg["sensors.noise"],
+                    "seed": cfg["sensors.seed"],
                 },
                 needs={"ring": ("ring", ru.id)},
                 labels=dict(ru.labels),
@@ -68,7 +70,13 @@ def compute(unit: Unit, inputs) -> dict:
     ps = model.planetary_set(p["set"])
     teeth = dx.PlanetaryTeeth.from_set(ps)
     vt = inputs["ring"]["virtual_transducers"]
-    records = np.asarray(vt.values).T
+    records = np.asarray(vt.values, float).T
+    if p.get("noise", 0.0) > 0:
+        # The rig's measurement noise on every virtual transducer (a fraction of each
+        # record's own STD, seeded as the other channels).
+        rng = np.random.default_rng(p["seed"])
+        scale = p["noise"] * records.std(axis=1, keepdims=True)
+        records = records + rng.normal(0.0, 1.0, records.shape) * scale
     sep = dx.virtual_transducer_average(
         records, np.arange(records.shape[0]), p["samples_per_tooth"], teeth, planet=p["planet"] - 1
     )
