@@ -221,10 +221,10 @@ def _figures(rep, key, units, slug) -> None:
     h = units[0].unit.params["analysis"]["mesh_harmonic"]
     n = len(units)
     height = 2.5 * n + 0.9
-    fig, axes = plt.subplots(n, 3, figsize=(16, height), squeeze=False)
+    fig, axes = plt.subplots(n, 4, figsize=(20, height), squeeze=False)
     # Fixed margins: the constrained layout of a grid this size costs more than drawing it.
     fig.subplots_adjust(
-        left=0.06,
+        left=0.05,
         right=0.99,
         top=1 - 0.25 / height,
         bottom=0.75 / height,
@@ -236,14 +236,12 @@ def _figures(rep, key, units, slug) -> None:
         name = column(ud)
         deg = 360.0 * np.arange(o["angle_record"].size) / o["angle_record"].size
         row[0].plot(deg, o["angle_record"], lw=0.6, label="record")
-        row[0].plot(
-            deg,
-            o["residual"] + np.mean(o["angle_record"]) - np.mean(o["residual"]),
-            lw=0.6,
-            label="residual (+ mean)",
-        )
         row[0].set_ylabel(f"{name} ({unit})")
-        row[0].legend(fontsize="x-small")
+        row[0].legend(fontsize="x-small", loc="upper right")
+        res = o["residual"] - np.mean(o["residual"])
+        row[3].plot(deg, res, lw=0.6, color="C3", label="residual (mean removed)")
+        row[3].set_ylabel(f"residual ({unit})")
+        row[3].legend(fontsize="x-small", loc="upper right")
         orders = np.arange(o["spectrum_db"].size)
         keep = orders <= max(3.5, h + 1.5) * zm
         row[1].plot(orders[keep], o["spectrum_db"][keep], lw=0.6, label="RMS spectrum")
@@ -265,15 +263,18 @@ def _figures(rep, key, units, slug) -> None:
         row[2].legend(fontsize="x-small")
     for row in axes:
         for ax, xl in zip(
-            row, (f"{shaft} angle (deg)", f"{shaft} order", f"{shaft} angle (deg)"), strict=True
+            row,
+            (f"{shaft} angle (deg)", f"{shaft} order", *[f"{shaft} angle (deg)"] * 2),
+            strict=True,
         ):
             ax.set_xlabel(xl, fontsize="small")
             ax.grid(alpha=0.3)
     rep.figure(
         fig,
         slug,
-        f"{sensor}, {group}: record and residual, RMS order spectrum with the fault orders, "
-        f"AM/PM about mesh harmonic {h} ({h * zm:g} orders), per case",
+        f"{sensor}, {group}: record, RMS order spectrum with the fault orders, "
+        f"AM/PM about mesh harmonic {h} ({h * zm:g} orders) and the residual (mesh "
+        "harmonics removed), per case",
     )
     if not all("wigner_ville" in u.outputs for u in units):
         return
