@@ -60,10 +60,34 @@ def _simulated(rep: Report, cfg: StudyConfig, numbers: dict) -> None:
             + "ring transducers at ring teeth "
             + ", ".join(f"{a:g}" for a in s["ring_transducer_teeth"])
             + "; "
-            f"{s['sample_rate']:g} Hz, noise {s['noise']:g}, speed fluctuation "
-            f"{s['speed_fluctuation']:g}",
+            + ("sun probe; " if s["sun_probe"] else "")
+            + f"{s['sample_rate']:g} Hz, noise {s['noise']:g}, speed fluctuation "
+            f"{s['speed_fluctuation']:g}, {s['tacho_pulses_per_rev']}-pulse tachometer",
         ],
     ]
+    d = cfg["dynamics"]
+    if d["enabled"]:
+        rows.append(
+            [
+                "planetary dynamics",
+                f"Newmark at {d['time_step']:g} s, {d['transient_revolutions']} carrier "
+                f"revolution(s) discarded, {d['revolutions']} analysed; mesh damping "
+                f"{d['mesh_damping_ratio']:g}; pin support: stand-in ring–planet modulation "
+                f"{cfg['supports.pin_modulation_depth']:g} ({cfg['supports.pin_phasing']} "
+                "phasing)",
+            ]
+        )
+        rows.append(
+            [
+                "flexible ring",
+                f"{cfg['ring.elements'] or g['ring']['teeth']} beam elements, rim to "
+                f"{g['ring']['rim_outer_radius'] * 1e3:g} mm; foundation "
+                f"{cfg['supports.foundation_radial']:g}/{cfg['supports.foundation_tangential']:g}"
+                f" N/m² (uniform), {cfg['supports.pins']} pins of "
+                f"{cfg['supports.pin_stiffness']:g} N/m; transducers read "
+                f"{cfg['ring.quantity'].replace('_', ' ')}",
+            ]
+        )
     if cfg["spur_pair.enabled"]:
         sp = cfg["spur_pair"]
         rows.append(
@@ -72,7 +96,12 @@ def _simulated(rep: Report, cfg: StudyConfig, numbers: dict) -> None:
                 f"{sp['driver_teeth']}/{sp['driven_teeth']}, m = "
                 f"{sp['module'] * 1e3:g} mm, Δd = "
                 + ", ".join(f"{x * 1e3:g}" for x in sp["center_distance_offsets"])
-                + " mm",
+                + " mm; Models "
+                + ", ".join(sp["dynamics"]["models"])
+                + " on bearings of "
+                + ", ".join(f"{k:g}" for k in sp["dynamics"]["bearing_stiffness"])
+                + " N/m, healthy"
+                + (" and cracked pinion" if sp["cracked"] else ""),
             ]
         )
     rep.table(
