@@ -332,6 +332,26 @@ def render_thesis(rep, cfg, stages: dict) -> None:
             caption="Pin-support orders, healthy set (thesis §7.3: order 33 nearly as strong as "
             "the mesh in torsion; order 11 and harmonics, especially 55, at the ring transducer)",
         )
+    sep = stages.get("separation")
+    if sep is not None and sep.units:
+        rows = []
+        for ud in sep.units:
+            case = ud.unit.labels["case"]
+            for m in ("planet", "sun"):
+                thesis = tv.SEPARATION.get((case, m))
+                if thesis is None:
+                    continue
+                st = ud.outputs[m]["statistics"]
+                rows.append(
+                    [case, m, st["am"]["kurtosis"], thesis[0], st["pm"]["kurtosis"], thesis[1]]
+                )
+        if rows:
+            rep.table(
+                ["case", "separated", "AM kurtosis", "thesis", "PM kurtosis", "thesis"],
+                rows,
+                caption="Separated revolutions from the ring transducer, uniform support "
+                "(thesis §7.2.2: kurtosis 'not very effective' here)",
+            )
     sb = tt.ring_sidebands(units)
     if sb:
         rep.table(
