@@ -346,6 +346,14 @@ def _check_dynamics(values: dict, ps: PlanetarySet) -> list[Issue]:
                     f"spur_pair.dynamics.revolutions = {sd['revolutions']} recorded",
                 )
             )
+        if 1.0 / sd["time_step"] < sg["sample_rate"] * (1 - 1e-9):
+            issues.append(
+                Issue(
+                    "spur_pair.dynamics.time_step",
+                    f" = {sd['time_step']!r}: records at {1.0 / sd['time_step']:g} Hz, below "
+                    f"spur_pair.diagnostics.sample_rate = {sg['sample_rate']:g} Hz",
+                )
+            )
         if sd["crack_tooth"] >= sp["driver_teeth"]:
             issues.append(
                 Issue(
