@@ -142,14 +142,22 @@ def _not_in_build(rep: Report, cfg: StudyConfig, planned: tuple[PlannedStage, ..
             "and the ring response only through the flexible-ring stage; until it lands the "
             "stiffness above is that of the uniformly supported ring."
         )
+    if "fe_stiffness" in names and cfg["dynamics.enabled"]:
+        items.append(
+            "Until then every time-domain stage reads the analytic (potential-energy) mesh "
+            "stiffness, and the pin support's effect on the ring–planet stiffness is a "
+            f"stand-in modulation ({100 * cfg['supports.pin_modulation_depth']:g} % midway "
+            "between pins, supports.pin_modulation_depth) in place of the thesis's Chapter 5 "
+            "FE curves; the ring's own response on the pins is modelled (flexible ring stage)."
+        )
     if "dynamics" in names:
         items.append(
             "The [dynamics] and [sensors] settings are read by the stages above "
             "when they land; they do not change the numbers of this report."
         )
     rep.paragraph(
-        "These stages of the thesis chain are not part of this build; nothing "
-        "below stands in for them:"
+        "These parts of the thesis chain are not in this build; where the report uses a "
+        "stand-in for one, it says so:"
     )
     rep.bullets(items)
 
