@@ -138,6 +138,16 @@ def test_pin_support_orders(study):
     assert r[f"{p}.order_33_db"] > r[f"{p}.order_11_db"] + 20
 
 
+def test_separation_from_the_ring_transducer(study):
+    """Thesis §7.2.2: the sun crack *lowers* the separated sun's AM kurtosis (3.28 →
+    2.73); the planet crack (sun side) shows in the separated planet."""
+    r, _ = study
+    s = "separation.uniform"
+    assert r[f"{s}.sun.sun.am.kurtosis"] < r[f"{s}.healthy.sun.am.kurtosis"]
+    assert r[f"{s}.planet_sun_side.planet.am.kurtosis"] > r[f"{s}.healthy.planet.am.kurtosis"] + 1
+    assert "FM4" in r[f"{s}.planet_sun_side.planet.seen_by"]
+
+
 def test_ring_transducer_sees_the_planet_passes(study):
     """Thesis §7.2.2: three planet passes per carrier revolution; on the uniform support
     the planet-pass sidebands fm ± 3 are symmetric."""
