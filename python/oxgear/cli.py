@@ -206,9 +206,14 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser(
         "demo",
         help="run the built-in thesis study and write its report",
-        description="Runs the thesis study (21/39/99 planetary set, all crack "
-        "cases; the defaults of `oxgear config`) and writes report.html, "
-        "report.md, figures/ and data/ into --out.",
+        description="Runs the thesis study (the defaults of `oxgear config`): the "
+        "21/39/99 planetary set healthy and with a sun, planet (sun and ring side) and "
+        "ring crack, on a uniform and an 11-pin ring support; mesh stiffness, the spur "
+        "pair's Models I/II, the planetary dynamics and the flexible ring; the torsional "
+        "signal, ring transducers and sun probe measured and diagnosed. Writes "
+        "report.html, report.md (what was simulated, what was found, which crack each "
+        "signal shows), figures/ and data/ into --out; about a minute on two cores with "
+        "a cold cache.",
     )
     _add_run_options(d, "oxgear-demo")
     d.set_defaults(func=_demo)
