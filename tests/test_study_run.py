@@ -224,8 +224,17 @@ def test_warm_run_is_cached_and_identical(study):
                 assert q.read_bytes() == p.read_bytes()
 
 
-def test_report_command_renders_again(study, capsys):
-    r, _ = study
+def test_report_command_renders_again(tmp_path):
+    # A smaller study than the module's (re-rendering costs what rendering does).
+    small = {
+        "cracks.cases": ["healthy", "sun"],
+        "supports.cases": ["uniform"],
+        "spur_pair.enabled": False,
+        "sensors.ring_transducer_teeth": [0.0],
+        "ring.virtual_transducers": False,
+    }
+    cfg = st.StudyConfig.default().with_values(REDUCED | small)
+    r = st.run(cfg, tmp_path / "out", cache=tmp_path / "cache")
     before = r.report_md.read_text()
     (r.out_dir / "report.md").unlink()
     assert main(["report", str(r.out_dir), "--quiet"]) == 0
