@@ -97,6 +97,8 @@ def _row(labels, group, out, ref, m, thresholds) -> dict:
     thesis = None
     if sig is not None and labels.get("source") != "spur_dynamics":
         thesis = tv.DETECTABILITY.get((sig, labels.get("support")), {}).get(labels["case"])
+        if thesis == "-":  # the thesis's summary has no verdict there
+            thesis = None
     return {
         "source": labels.get("source"),
         "signal": _signal_text(labels),
