@@ -17,6 +17,7 @@ GALLERY = {
     "planet_mesh_tables.py": (30, ["planet_mesh_tables.png"]),
     "rig_signal_diagnostics.py": (45, ["rig_signal_diagnostics.png"]),
     "crack_sweep.py": (60, ["crack_sweep.png", "sweep.csv", "sweep.json"]),
+    "noise_sweep.py": (60, ["noise_sweep.png"]),
     "run_study.py": (60, ["sun-crack-3mm/report.html"]),
     "diagnostics_gallery.py": (60, ["diagnostics_spwvd.png"]),
     "fe_cracked_sun.py": (60, ["cracked_sun.png", "cracked_sun.vtu"]),
