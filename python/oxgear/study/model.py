@@ -158,6 +158,14 @@ def carrier_speed(values: dict) -> float:
     return math.sqrt(op["input_torque"] * ratio / op["load_coefficient"])
 
 
+def fe_available() -> bool:
+    """Whether ``oxgear.mesh_stiffness(method="fe")`` is part of this build (the FE
+    contact stiffness registers itself in ``oxgear.stiffness.METHODS``)."""
+    from .. import stiffness
+
+    return stiffness.METHODS["fe"] is not getattr(stiffness, "_fe_not_available", None)
+
+
 def _try(issues: list[Issue], key: str, fn):
     try:
         with warnings.catch_warnings():
@@ -207,6 +215,15 @@ def check(values: dict) -> list[Issue]:
     c = values["cracks"]
     pairs = {"sun_planet": ps.sun_planet, "planet_ring": ps.planet_ring}
     method_is_analytic = values["stiffness"]["method"] == "analytic"
+    if not method_is_analytic and not fe_available():
+        issues.append(
+            Issue(
+                "stiffness.method",
+                ' = "fe": the finite-element mesh stiffness is not part of this build yet; '
+                'use "analytic" (potential energy) meanwhile',
+            )
+        )
+        return issues
     for case, site in CRACK_SITES.items():
         own = c[case]
         if own["tooth"] >= teeth[site.member]:
@@ -244,38 +261,121 @@ def check(values: dict) -> list[Issue]:
             key = "spur_pair" if dd == 0 else f"spur_pair.center_distance_offsets[{i}]"
             _try(issues, key, lambda dd=dd: spur_pair(values, dd))
     issues += _check_signal_band(values, ps)
+    issues += _check_dynamics(values, ps)
+    return issues
+
+
+def _band_issues(prefix: str, d: dict, mesh: float, shaft_hz: float, rate: float) -> list[Issue]:
+    """The demodulation band about harmonic h of the mesh order must stay above order
+    0, below the angle resampling's Nyquist order and below the sampling rate's."""
+    centre = d["mesh_harmonic"] * mesh
+    top = centre + d["bandwidth_orders"] / 2
+    if centre - d["bandwidth_orders"] / 2 <= 0:
+        return [
+            Issue(
+                f"{prefix}.bandwidth_orders",
+                f" = {d['bandwidth_orders']!r}: the band about order {centre:g} must stay "
+                "above order 0",
+            )
+        ]
+    if top >= d["samples_per_rev"] / 2:
+        return [
+            Issue(
+                f"{prefix}.samples_per_rev",
+                f" = {d['samples_per_rev']}: too few for the band up to order {top:g} "
+                f"(needs more than {2 * top:g})",
+            )
+        ]
+    if rate <= 2 * top * shaft_hz:
+        return [
+            Issue(
+                "sensors.sample_rate" if prefix == "diagnostics" else f"{prefix}.sample_rate",
+                f" = {rate!r}: must exceed {2 * top * shaft_hz:.1f} Hz, twice the highest "
+                f"analysed frequency (order {top:g} at {shaft_hz:.3f} Hz)",
+            )
+        ]
+    return []
+
+
+def _check_dynamics(values: dict, ps: PlanetarySet) -> list[Issue]:
+    """Cross-key checks of the time-domain stages: records long enough for the
+    averages, a record rate no lower than the sampling rate, sensors on the ring."""
+    issues = []
+    dyn, diag, sensors = values["dynamics"], values["diagnostics"], values["sensors"]
+    if diag["average_revolutions"] > dyn["revolutions"]:
+        issues.append(
+            Issue(
+                "diagnostics.average_revolutions",
+                f" = {diag['average_revolutions']}: more than the "
+                f"dynamics.revolutions = {dyn['revolutions']} recorded",
+            )
+        )
+    rate = 1.0 / (dyn["output_every"] * dyn["time_step"])
+    if rate < sensors["sample_rate"] * (1 - 1e-9):
+        issues.append(
+            Issue(
+                "dynamics.output_every",
+                f" = {dyn['output_every']}: records at {rate:g} Hz, below "
+                f"sensors.sample_rate = {sensors['sample_rate']:g} Hz",
+            )
+        )
+    zr = ps.ring.teeth
+    for i, tooth in enumerate(sensors["ring_transducer_teeth"]):
+        if tooth >= zr:
+            issues.append(
+                Issue(
+                    f"sensors.ring_transducer_teeth[{i}]",
+                    f" = {tooth!r}: must be < {zr} (the ring has {zr} teeth)",
+                )
+            )
+    if values["supports"]["first_pin_tooth"] >= zr:
+        issues.append(
+            Issue(
+                "supports.first_pin_tooth",
+                f" = {values['supports']['first_pin_tooth']!r}: must be < {zr} (ring teeth)",
+            )
+        )
+    sp = values["spur_pair"]
+    if sp["enabled"]:
+        sd, sg = sp["dynamics"], sp["diagnostics"]
+        if sg["average_revolutions"] > sd["revolutions"]:
+            issues.append(
+                Issue(
+                    "spur_pair.diagnostics.average_revolutions",
+                    f" = {sg['average_revolutions']}: more than the "
+                    f"spur_pair.dynamics.revolutions = {sd['revolutions']} recorded",
+                )
+            )
+        if 1.0 / sd["time_step"] < sg["sample_rate"] * (1 - 1e-9):
+            issues.append(
+                Issue(
+                    "spur_pair.dynamics.time_step",
+                    f" = {sd['time_step']!r}: records at {1.0 / sd['time_step']:g} Hz, below "
+                    f"spur_pair.diagnostics.sample_rate = {sg['sample_rate']:g} Hz",
+                )
+            )
+        if sd["crack_tooth"] >= sp["driver_teeth"]:
+            issues.append(
+                Issue(
+                    "spur_pair.dynamics.crack_tooth",
+                    f" = {sd['crack_tooth']}: must be < {sp['driver_teeth']} (pinion teeth)",
+                )
+            )
+        # Upper bound of the pinion speed: Tin = c w^2 without the small damping torque.
+        w = math.sqrt(sp["input_torque"] / sd["load_coefficient"])
+        issues += _band_issues(
+            "spur_pair.diagnostics",
+            sg,
+            float(sp["driver_teeth"]),
+            w / (2 * math.pi),
+            sg["sample_rate"],
+        )
     return issues
 
 
 def _check_signal_band(values: dict, ps: PlanetarySet) -> list[Issue]:
     """The demodulation band must fit the angle resampling and the sampling rate."""
-    d = values["diagnostics"]
-    mesh = ps.orders().mesh
-    top = d["mesh_harmonic"] * mesh + d["bandwidth_orders"] / 2
-    if d["mesh_harmonic"] * mesh - d["bandwidth_orders"] / 2 <= 0:
-        return [
-            Issue(
-                "diagnostics.bandwidth_orders",
-                f" = {d['bandwidth_orders']!r}: the band about order "
-                f"{d['mesh_harmonic'] * mesh:g} must stay above order 0",
-            )
-        ]
-    nyq_orders = d["samples_per_rev"] / 2
-    if top >= nyq_orders:
-        return [
-            Issue(
-                "diagnostics.samples_per_rev",
-                f" = {d['samples_per_rev']}: too few for the band up to order {top:g} "
-                f"(needs more than {2 * top:g})",
-            )
-        ]
     fc = carrier_speed(values) / (2 * math.pi)
-    if values["sensors"]["sample_rate"] <= 2 * top * fc:
-        return [
-            Issue(
-                "sensors.sample_rate",
-                f" = {values['sensors']['sample_rate']!r}: must exceed {2 * top * fc:.1f} Hz, "
-                f"twice the highest analysed frequency (order {top:g} at {fc:.3f} Hz carrier)",
-            )
-        ]
-    return []
+    return _band_issues(
+        "diagnostics", values["diagnostics"], ps.orders().mesh, fc, values["sensors"]["sample_rate"]
+    )

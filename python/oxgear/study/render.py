@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..report import Report
+from . import verdicts
 from .config import StudyConfig
 from .pipeline import PlannedStage
 from .stage import StageData
@@ -56,11 +57,37 @@ def _simulated(rep: Report, cfg: StudyConfig, numbers: dict) -> None:
         [
             "sensors",
             ("torsional, " if s["torsional"] else "")
-            + f"ring transducers at {', '.join(f'{a:g}°' for a in s['ring_transducers_deg'])}; "
-            f"{s['sample_rate']:g} Hz, noise {s['noise']:g}, speed fluctuation "
-            f"{s['speed_fluctuation']:g}",
+            + "ring transducers at ring teeth "
+            + ", ".join(f"{a:g}" for a in s["ring_transducer_teeth"])
+            + "; "
+            + ("sun probe; " if s["sun_probe"] else "")
+            + f"{s['sample_rate']:g} Hz, noise {s['noise']:g}, speed fluctuation "
+            f"{s['speed_fluctuation']:g}, {s['tacho_pulses_per_rev']}-pulse tachometer",
         ],
     ]
+    d = cfg["dynamics"]
+    if d["enabled"]:
+        rows.append(
+            [
+                "planetary dynamics",
+                f"Newmark at {d['time_step']:g} s, {d['transient_revolutions']} carrier "
+                f"revolution(s) discarded, {d['revolutions']} analysed; mesh damping "
+                f"{d['mesh_damping_ratio']:g}; pin support: stand-in ring–planet modulation "
+                f"{cfg['supports.pin_modulation_depth']:g} ({cfg['supports.pin_phasing']} "
+                "phasing)",
+            ]
+        )
+        rows.append(
+            [
+                "flexible ring",
+                f"{cfg['ring.elements'] or g['ring']['teeth']} beam elements, rim to "
+                f"{g['ring']['rim_outer_radius'] * 1e3:g} mm; foundation "
+                f"{cfg['supports.foundation_radial']:g}/{cfg['supports.foundation_tangential']:g}"
+                f" N/m² (uniform), {cfg['supports.pins']} pins of "
+                f"{cfg['supports.pin_stiffness']:g} N/m; transducers read "
+                f"{cfg['ring.quantity'].replace('_', ' ')}",
+            ]
+        )
     if cfg["spur_pair.enabled"]:
         sp = cfg["spur_pair"]
         rows.append(
@@ -69,7 +96,12 @@ def _simulated(rep: Report, cfg: StudyConfig, numbers: dict) -> None:
                 f"{sp['driver_teeth']}/{sp['driven_teeth']}, m = "
                 f"{sp['module'] * 1e3:g} mm, Δd = "
                 + ", ".join(f"{x * 1e3:g}" for x in sp["center_distance_offsets"])
-                + " mm",
+                + " mm; Models "
+                + ", ".join(sp["dynamics"]["models"])
+                + " on bearings of "
+                + ", ".join(f"{k:g}" for k in sp["dynamics"]["bearing_stiffness"])
+                + " N/m, healthy"
+                + (" and cracked pinion" if sp["cracked"] else ""),
             ]
         )
     rep.table(
@@ -110,14 +142,22 @@ def _not_in_build(rep: Report, cfg: StudyConfig, planned: tuple[PlannedStage, ..
             "and the ring response only through the flexible-ring stage; until it lands the "
             "stiffness above is that of the uniformly supported ring."
         )
+    if "fe_stiffness" in names and cfg["dynamics.enabled"]:
+        items.append(
+            "Until then every time-domain stage reads the analytic (potential-energy) mesh "
+            "stiffness, and the pin support's effect on the ring–planet stiffness is a "
+            f"stand-in modulation ({100 * cfg['supports.pin_modulation_depth']:g} % midway "
+            "between pins, supports.pin_modulation_depth) in place of the thesis's Chapter 5 "
+            "FE curves; the ring's own response on the pins is modelled (flexible ring stage)."
+        )
     if "dynamics" in names:
         items.append(
             "The [dynamics] and [sensors] settings are read by the stages above "
             "when they land; they do not change the numbers of this report."
         )
     rep.paragraph(
-        "These stages of the thesis chain are not part of this build; nothing "
-        "below stands in for them:"
+        "These parts of the thesis chain are not in this build; where the report uses a "
+        "stand-in for one, it says so:"
     )
     rep.bullets(items)
 
@@ -142,13 +182,19 @@ def render_report(
     _simulated(rep, cfg, numbers)
     _pipeline_table(rep, stages, planned)
     found = [f for d in stages.values() for f in d.stage.findings(cfg, d, numbers)]
-    if found:
+    cracks = verdicts.findings(cfg, stages)
+    if found or cracks:
         rep.heading("What was found")
         rep.bullets(found)
+        if cracks:
+            rep.heading("How each crack shows", level=3)
+            rep.bullets(cracks)
+        verdicts.render_detectability(rep, cfg, stages)
     _not_in_build(rep, cfg, planned)
     for data in stages.values():
         if data.stage.render is not None:
             data.stage.render(rep, cfg, data, numbers)
+    verdicts.render_thesis(rep, cfg, stages)
     rep.heading("Key numbers")
     rep.table(
         ["key", "value"],
