@@ -42,6 +42,10 @@ from .errors import MethodNotImplementedError
 from .stiffness import MeshStiffness, mesh_stiffness
 
 # isort: split
+# The whole planetary set in FE (issue 5).
+from .planetary_stiffness import PlanetaryStiffness, planetary_stiffness
+
+# isort: split
 # Study runner (issue 11): studies, reports and sweeps on any Executor.
 from . import study
 from .study import sweep
@@ -80,4 +84,5 @@ __all__ = [
     "thesis",
 ]
 __all__ += ["MeshStiffness", "MethodNotImplementedError", "iso6336", "mesh_stiffness"]
+__all__ += ["PlanetaryStiffness", "planetary_stiffness"]
 __all__ += ["study", "sweep"]

@@ -29,4 +29,7 @@ pub mod solve;
 pub mod contact;
 pub mod stiffness;
 
+// The whole planetary set in FE (issue 5).
+pub mod set;
+
 pub use fe_error::FeError;

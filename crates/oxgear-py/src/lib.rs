@@ -9,6 +9,7 @@ mod geometry;
 mod planetary;
 mod planetary_model;
 mod ring;
+mod set;
 mod stiffness;
 
 use pyo3::prelude::*;
@@ -37,6 +38,9 @@ mod _oxgear {
 
     #[pymodule_export]
     use super::planetary_model::PyPlanetaryModel;
+
+    #[pymodule_export]
+    use super::set::PyFeSetModel;
 
     #[pymodule_export]
     use super::ring::{rayleigh_from_ratios, PyRingModel};

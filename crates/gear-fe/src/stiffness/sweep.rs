@@ -314,7 +314,7 @@ impl PairModel {
 
     /// Candidate zones of the tooth pairs at driver rotation `theta`: those of the
     /// model (with loaded surfaces) and, geometry only, the neighbouring pairs outside it.
-    fn zones(&self, pair: &GearPair, theta: f64, hub: Hub) -> (Vec<Zone>, Vec<Zone>) {
+    pub fn zones(&self, pair: &GearPair, theta: f64, hub: Hub) -> (Vec<Zone>, Vec<Zone>) {
         let place = pair.placement(theta);
         let bodies = [&self.driver, &self.driven];
         let (lo, hi) = pair.tooth_pairs_in_contact(theta);
@@ -350,7 +350,7 @@ impl PairModel {
     }
 
     /// Approach estimate (m): the torque over a soft single-pair stiffness.
-    fn approach_estimate(&self, pair: &GearPair, torque: f64, hub: Hub) -> f64 {
+    pub fn approach_estimate(&self, pair: &GearPair, torque: f64, hub: Hub) -> f64 {
         let e = self
             .driver
             .material
@@ -462,7 +462,14 @@ impl PairModel {
                 r
             })
             .collect::<FeResult<_>>()?;
-        Ok(self.assemble(pair, torque, angles, hub, &results, t0.elapsed().as_secs_f64()))
+        Ok(self.assemble(
+            pair,
+            torque,
+            angles,
+            hub,
+            &results,
+            t0.elapsed().as_secs_f64(),
+        ))
     }
 
     fn assemble(
