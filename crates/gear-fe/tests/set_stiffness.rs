@@ -86,9 +86,20 @@ fn set_isolated_sub_systems_are_the_pair_models() {
         .map(|&p| sm.pair_angle(gear_fe::set::MeshKind::SunPlanet, 0, p))
         .collect();
     let acc = Accuracy::Fast;
+    // The set's pair models also load the neighbouring teeth (half a cycle each way).
+    let reach = |angles: &[f64], cycle: f64| -> Vec<f64> {
+        angles
+            .iter()
+            .flat_map(|&a| [a - 0.5 * cycle, a, a + 0.5 * cycle])
+            .collect()
+    };
     let pm = PairModel::new(
         &ps.sun_planet,
-        &PairSpec::new([(206e9, 0.3); 2], acc, angles.clone()),
+        &PairSpec::new(
+            [(206e9, 0.3); 2],
+            acc,
+            reach(&angles, ps.sun_planet.mesh_cycle()),
+        ),
     )
     .unwrap();
     let pc = pm.sweep(&ps.sun_planet, 100.0, &angles, None).unwrap();
@@ -116,7 +127,11 @@ fn set_isolated_sub_systems_are_the_pair_models() {
         .iter()
         .map(|&p| rm.pair_angle(gear_fe::set::MeshKind::RingPlanet, 0, p))
         .collect();
-    let mut s = PairSpec::new([(206e9, 0.3); 2], acc, angles.clone());
+    let mut s = PairSpec::new(
+        [(206e9, 0.3); 2],
+        acc,
+        reach(&angles, ps.planet_ring.mesh_cycle()),
+    );
     s.driven_support = Support::FixedRim;
     let pm = PairModel::new(&ps.planet_ring, &s).unwrap();
     let pc = pm

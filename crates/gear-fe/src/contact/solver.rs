@@ -63,13 +63,13 @@ pub struct ContactSolution {
 }
 
 /// Dense Cholesky factor of a small SPD matrix (lower triangle, row-major).
-struct Chol {
+pub(crate) struct Chol {
     n: usize,
     l: Vec<f64>,
 }
 
 impl Chol {
-    fn new(a: impl Fn(usize, usize) -> f64, n: usize) -> Option<Self> {
+    pub(crate) fn new(a: impl Fn(usize, usize) -> f64, n: usize) -> Option<Self> {
         let mut l = vec![0.0; n * n];
         for i in 0..n {
             for j in 0..=i {
@@ -89,7 +89,7 @@ impl Chol {
         }
         Some(Self { n, l })
     }
-    fn solve(&self, b: &mut [f64]) {
+    pub(crate) fn solve(&self, b: &mut [f64]) {
         let (n, l) = (self.n, &self.l);
         for i in 0..n {
             let mut s = b[i];
@@ -110,7 +110,7 @@ impl Chol {
 
 /// Inner problem: min 1/2 x^T C x + b^T x over x >= 0, warm started from `x` (>= 0).
 /// Returns the passive (loaded) set and its Cholesky factor.
-fn nnqp(
+pub(crate) fn nnqp(
     c: &Mat<f64>,
     b: &[f64],
     x: &mut [f64],

@@ -33,6 +33,7 @@
 //!   flanks, which for symmetric teeth is the mirror image: the same stiffness values
 //!   half a mesh cycle away (thesis eq. 3.38, delta = 1/2).
 
+pub mod qp;
 pub mod solve;
 
 use std::f64::consts::PI;
@@ -317,7 +318,7 @@ impl SetModel {
             },
             s => s.clone(),
         };
-        let built: Vec<FeResult<(MeshKind, usize, PairModel)>> = jobs
+        let built: Vec<(MeshKind, usize, PairModel)> = jobs
             .into_par_iter()
             .map(|(kind, m, angles)| {
                 let (pair, materials, cracks, support) = match kind {
@@ -358,22 +359,24 @@ impl SetModel {
                 };
                 Ok((kind, m, PairModel::new(pair, &ps)?))
             })
-            .collect();
+            .collect::<FeResult<_>>()?;
         let mut sp: Vec<Option<PairModel>> = vec![None, None];
         let mut rp: Vec<Option<PairModel>> = vec![None, None];
-        for b in built {
-            let (kind, m, model) = b?;
+        for (kind, m, model) in built {
             match kind {
                 MeshKind::SunPlanet => sp[m] = Some(model),
                 MeshKind::RingPlanet => rp[m] = Some(model),
             }
         }
-        // Keep indices: a missing healthy model (every planet cracked) is never used.
-        let fill = |v: Vec<Option<PairModel>>| -> Vec<PairModel> {
-            let first = v.iter().flatten().next().cloned();
-            v.into_iter()
-                .filter_map(|m| m.or_else(|| first.clone()))
-                .collect()
+        // Index 0 healthy, 1 cracked planet; a missing healthy model (the only planet
+        // is cracked) is never used and takes the cracked one's place.
+        let fill = |mut v: Vec<Option<PairModel>>| -> Vec<PairModel> {
+            if v[1].is_none() {
+                v.truncate(1);
+            } else if v[0].is_none() {
+                v[0] = v[1].clone();
+            }
+            v.into_iter().flatten().collect()
         };
         let out = Self {
             sp: fill(sp),

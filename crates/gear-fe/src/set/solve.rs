@@ -22,7 +22,8 @@
 
 use faer::Mat;
 
-use crate::contact::solve_contact;
+use super::qp::{solve_blocks, Block};
+
 use crate::fe_error::{FeError, FeResult};
 use crate::geometry::Vec2;
 use crate::stiffness::zones::{make_strips, usable_points, zone_extent, Matching, Strip, Zone};
@@ -130,10 +131,6 @@ pub struct Translations {
     pub sun: Option<[f64; 4]>,
 }
 
-fn quad(c: &[f64; 4], a: Vec2, b: Vec2) -> f64 {
-    a.x * (c[0] * b.x + c[1] * b.y) + a.y * (c[2] * b.x + c[3] * b.y)
-}
-
 /// A zone of one mesh.
 #[derive(Clone)]
 struct SZone {
@@ -167,22 +164,15 @@ struct Grid {
     shrinks: u32,
 }
 
-fn strip_normal(z: &Zone) -> Vec2 {
-    z.normal
-}
-
-/// The compliance between strips `obs` and `loads` (flattened over meshes).
+/// The body compliance between strips `obs` and `loads` (flattened over meshes;
+/// zero between strips of different meshes, see the module docs of `set`).
 fn compliance(
     meshes: &[MeshAt<'_>],
     zones: &[SZone],
-    tr: &Translations,
     obs: &[Strip],
     loads: &[Strip],
 ) -> FeResult<Mat<f64>> {
     let mut c = Mat::<f64>::zeros(obs.len(), loads.len());
-    // Bodies: within each mesh only (the meshes of one body are coupled through
-    // its rigid-body unknowns and supports, not elastically; see the module docs of
-    // `set`).
     for (m, mesh) in meshes.iter().enumerate() {
         let oi: Vec<usize> = (0..obs.len())
             .filter(|&i| zones[obs[i].zone].mesh == m)
@@ -204,45 +194,84 @@ fn compliance(
             }
         }
     }
-    // Translations of planet pins and of the sun.
-    let vec_of = |s: &Strip, f: &dyn Fn(&MeshAt<'_>, Vec2) -> Vec2| {
-        let z = &zones[s.zone];
-        f(&meshes[z.mesh], strip_normal(&z.zone))
-    };
-    for (i, so) in obs.iter().enumerate() {
-        let mo = &meshes[zones[so.zone].mesh];
-        for (j, sl) in loads.iter().enumerate() {
-            let ml = &meshes[zones[sl.zone].mesh];
-            if mo.planet == ml.planet {
-                if let Some(Some(ct)) = tr.planets.get(mo.planet) {
-                    let a = vec_of(so, &|m, n| m.planet_translation(n));
-                    let b = vec_of(sl, &|m, n| m.planet_translation(n));
-                    c[(i, j)] += quad(ct, a, b);
+    Ok(c)
+}
+
+/// An unknown of the contact problem: a rigid-body unknown, or a translation of a
+/// planet pin (or the sun) along a principal direction of its compliance.
+#[derive(Debug, Clone, Copy)]
+enum Unknown {
+    Rigid(Dof),
+    Spring {
+        planet: Option<usize>,
+        dir: Vec2,
+        stiffness: f64,
+    },
+}
+
+impl Unknown {
+    fn closure(&self, mesh: &MeshAt<'_>, p1: Vec2, n: Vec2, gap: f64) -> f64 {
+        match *self {
+            Self::Rigid(d) => mesh.closure(d, p1, n, gap),
+            Self::Spring {
+                planet: Some(i),
+                dir,
+                ..
+            } => {
+                if mesh.planet == i {
+                    mesh.planet_translation(n).dot(dir)
+                } else {
+                    0.0
                 }
             }
-            if let Some(cs) = &tr.sun {
-                let a = vec_of(so, &|m, n| m.sun_translation(n));
-                let b = vec_of(sl, &|m, n| m.sun_translation(n));
-                c[(i, j)] += quad(cs, a, b);
-            }
+            Self::Spring {
+                planet: None, dir, ..
+            } => mesh.sun_translation(n).dot(dir),
         }
     }
-    Ok(c)
+}
+
+/// Principal directions and stiffnesses of a symmetric 2 x 2 compliance; directions
+/// with zero compliance are rigid and get no unknown.
+fn springs(c: &[f64; 4], planet: Option<usize>) -> Vec<Unknown> {
+    let (a, b, d) = (c[0], 0.5 * (c[1] + c[2]), c[3]);
+    let m = 0.5 * (a + d);
+    let r = (0.25 * (a - d) * (a - d) + b * b).sqrt();
+    let mut out = Vec::new();
+    for lam in [m + r, m - r] {
+        if !(lam > 1e-12 * (m + r)) {
+            continue;
+        }
+        let v = if b.abs() > 1e-300 {
+            Vec2::new(b, lam - a)
+        } else if (lam - a).abs() <= (lam - d).abs() {
+            Vec2::new(1.0, 0.0)
+        } else {
+            Vec2::new(0.0, 1.0)
+        };
+        out.push(Unknown::Spring {
+            planet,
+            dir: v.normalized(),
+            stiffness: 1.0 / lam,
+        });
+    }
+    out
 }
 
 fn closures(
     meshes: &[MeshAt<'_>],
     zones: &[SZone],
-    dofs: &[Dof],
+    unknowns: &[Unknown],
     strips: &[Strip],
 ) -> Vec<Vec<f64>> {
-    dofs.iter()
-        .map(|&d| {
+    unknowns
+        .iter()
+        .map(|u| {
             strips
                 .iter()
                 .map(|s| {
                     let z = &zones[s.zone];
-                    meshes[z.mesh].closure(d, s.point, z.zone.normal, s.gap)
+                    u.closure(&meshes[z.mesh], s.point, z.zone.normal, s.gap)
                 })
                 .collect()
         })
@@ -314,6 +343,24 @@ pub fn solve_set_position(
             shrinks: 0,
         })
         .collect();
+    // Unknowns: the rigid ones, then the spring translations of pins and sun.
+    let mut unknowns: Vec<Unknown> = dofs.iter().map(|&d| Unknown::Rigid(d)).collect();
+    for (i, c) in tr.planets.iter().enumerate() {
+        if let Some(c) = c {
+            unknowns.extend(springs(c, Some(i)));
+        }
+    }
+    if let Some(c) = &tr.sun {
+        unknowns.extend(springs(c, None));
+    }
+    let stiffness: Vec<f64> = unknowns[dofs.len()..]
+        .iter()
+        .map(|u| match u {
+            Unknown::Spring { stiffness, .. } => *stiffness,
+            Unknown::Rigid(_) => unreachable!("rigid unknowns come first"),
+        })
+        .collect();
+    let mut q_prev: Option<Vec<f64>> = None;
     let m0 = meshes[0].bodies[0].spec.gear.spec.module;
     let fine_w_min = 1e-6 * m0;
     for round in 1..=12 {
@@ -336,18 +383,51 @@ pub fn solve_set_position(
             }
             span.push(start..strips.len());
         }
-        let c = compliance(meshes, &zones, tr, &strips, &strips)?;
+        let c = compliance(meshes, &zones, &strips, &strips)?;
         let g0: Vec<f64> = strips.iter().map(|s| s.gap).collect();
-        let h = closures(meshes, &zones, dofs, &strips);
-        let sol = solve_contact(&c, &g0, &h, loads, settings.tolerance).map_err(|e| {
+        let h = closures(meshes, &zones, &unknowns, &strips);
+        let blocks: Vec<Block> = (0..meshes.len())
+            .filter_map(|m| {
+                let idx: Vec<usize> = (0..strips.len())
+                    .filter(|&i| zones[strips[i].zone].mesh == m)
+                    .collect();
+                if idx.is_empty() {
+                    return None;
+                }
+                let cb = Mat::from_fn(idx.len(), idx.len(), |a, b| {
+                    0.5 * (c[(idx[a], idx[b])] + c[(idx[b], idx[a])])
+                });
+                Some(Block { idx, c: cb })
+            })
+            .collect();
+        let sol = solve_blocks(
+            strips.len(),
+            &blocks,
+            &g0,
+            &h,
+            loads,
+            &stiffness,
+            q_prev.as_deref(),
+            settings.tolerance,
+        )
+        .map_err(|e| {
             FeError::Contact(format!(
                 "{where_}: {e} ({} strips over {} meshes); try a different accuracy",
                 strips.len(),
                 meshes.len()
             ))
         })?;
+        q_prev = Some(sol.q.clone());
         let total: f64 = sol.force.iter().sum();
         let loaded = |k: usize| sol.force[k] > 1e-9 * total;
+        if std::env::var_os("OXGEAR_SET_DEBUG").is_some() {
+            eprintln!(
+                "{where_} round {round}: {} strips, {} loaded, {} outer iterations",
+                strips.len(),
+                (0..strips.len()).filter(|&k| loaded(k)).count(),
+                sol.iterations
+            );
+        }
 
         let mut changed = false;
         for (zi, r) in span.iter().enumerate() {
@@ -410,9 +490,10 @@ pub fn solve_set_position(
 
         // Rigid closure at the solution: the scale of the approach.
         let rigid_at = |p1: Vec2, n: Vec2, gap: f64, mesh: &MeshAt<'_>| -> f64 {
-            dofs.iter()
-                .zip(&sol.rigid)
-                .map(|(&d, &q)| mesh.closure(d, p1, n, gap) * q)
+            unknowns
+                .iter()
+                .zip(&sol.q)
+                .map(|(u, &q)| u.closure(mesh, p1, n, gap) * q)
                 .sum()
         };
         let approach = strips
@@ -445,7 +526,7 @@ pub fn solve_set_position(
         }
         let mut violated = false;
         if !checks.is_empty() {
-            let cc = compliance(meshes, &zones, tr, &checks, &strips)?;
+            let cc = compliance(meshes, &zones, &checks, &strips)?;
             for (i, s) in checks.iter().enumerate() {
                 let z = &zones[s.zone];
                 let mut g = s.gap - rigid_at(s.point, z.zone.normal, s.gap, &meshes[z.mesh]);
@@ -498,7 +579,7 @@ pub fn solve_set_position(
             });
         }
         return Ok(SetPositionResult {
-            rigid: sol.rigid,
+            rigid: sol.q[..dofs.len()].to_vec(),
             zones: zres,
             strips: strips.len(),
             rounds: round,
