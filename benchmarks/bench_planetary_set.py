@@ -13,7 +13,7 @@ import platform
 import resource
 import sys
 import time
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import oxgear as ox
@@ -75,7 +75,7 @@ if not quick:
             f"{r['sweep_seconds_per_position']:.3f} | {r['nodes']} |"
         )
 info = {
-    "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+    "date": datetime.now(UTC).isoformat(timespec="seconds"),
     "machine": f"{platform.machine()} {platform.processor() or ''} {os.cpu_count()} CPUs",
     "threads": os.environ.get("RAYON_NUM_THREADS", "all"),
     "main": main,
