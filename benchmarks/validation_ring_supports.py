@@ -176,3 +176,56 @@ if "cracks" in PARTS:
     fig.savefig(FIG / "ring_supports_cracks.png", dpi=110)
     data["cracks"] = out
     save()
+
+if "signatures" in PARTS and "cracks" in data:
+    # Healthy minus cracked: the signature of each crack location (thesis Figs. 5.17-5.22).
+    c = data["cracks"]
+    deg = np.array(c["angle_deg"])
+    healthy = np.array(c["healthy"])
+    fig, ax = plt.subplots(figsize=(9, 4.5), layout="constrained")
+    for tooth in range(1, 10):
+        drop = healthy - np.array(c[f"tooth {tooth}"])
+        ax.plot(deg, drop / 1e3, label=f"tooth {tooth}", color=plt.cm.viridis(tooth / 10))
+    ax.set_xlabel("carrier angle (deg); pins at 0 and 32.7 deg")
+    ax.set_ylabel("stiffness loss, healthy - cracked (kN·m/rad)")
+    ax.legend(fontsize="small", ncol=3, title="5 mm crack on ring tooth")
+    fig.savefig(FIG / "ring_supports_crack_signatures.png", dpi=110)
+
+if "stresses" in PARTS:
+    # Thesis §7.4.2: von Mises stress at the root of each tooth between two of 11 pins
+    # and on the rim behind it while planet 1 passes, healthy and with a 5 mm crack on
+    # tooth 4 (the whole three-planet set, thin rim, rigid pins).
+    from oxgear.planetary_stiffness import ring_stresses
+
+    ps = ring_set(THIN)
+    kw = {
+        "torque": 300.0 * 17,
+        "positions": NB,
+        "cycles": BAY,
+        "ring_support": {"pins": 11},
+        "accuracy": ACC,
+    }
+    t = time.perf_counter()
+    healthy = ring_stresses(ps, **kw)
+    crack = ox.Crack(length=5e-3, angle_deg=60.0, tooth=4)
+    cracked = ring_stresses(ps, cracks={"ring": crack}, **kw)
+    print(f"  stresses: {time.perf_counter() - t:.1f} s")
+    out = {"angle_deg": np.degrees(healthy.angle).tolist(), "teeth": healthy.teeth.tolist()}
+    for name, r in (("healthy", healthy), ("cracked tooth 4", cracked)):
+        out[name] = {"root": r.root.tolist(), "rim": r.rim.tolist()}
+    data["stresses"] = out
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), layout="constrained", sharex=True)
+    for col, (name, r) in enumerate((("healthy", healthy), ("crack on tooth 4", cracked))):
+        r.plot(axes[0, col], "root")
+        r.plot(axes[1, col], "rim")
+        axes[0, col].set_title(f"{name}: tooth roots", fontsize="small")
+        axes[1, col].set_title(f"{name}: rim behind each tooth", fontsize="small")
+    fig.savefig(FIG / "ring_stresses.png", dpi=110)
+    j = list(healthy.teeth).index(4)
+    for where in ("root", "rim"):
+        h = getattr(healthy, where).max(axis=0)
+        c = getattr(cracked, where).max(axis=0)
+        print(f"  {where} peak per tooth (MPa), healthy: {np.round(h / 1e6, 1).tolist()}")
+        print(f"  {where} peak per tooth (MPa), cracked: {np.round(c / 1e6, 1).tolist()}")
+        print(f"  {where}: cracked tooth 4 peak x{c[j] / h[j]:.2f}")
+    save()

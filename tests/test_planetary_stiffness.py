@@ -146,3 +146,41 @@ def test_sequential_phasing_overall_is_the_phase_shifted_sum_of_branches():
     # Unequal phases: the planets do not share equally at every position.
     assert np.ptp(overall.load_sharing) > 0.01
     assert math.isclose(float(np.mean(overall.load_sharing)), 1 / 3, rel_tol=1e-12)
+
+
+@pytest.mark.slow
+def test_ring_root_stress_follows_the_planet_and_the_crack_raises_it():
+    from oxgear.planetary_stiffness import ring_stresses
+
+    ps = ox.PlanetarySet(
+        thesis.sun(face_width=1e-3),
+        thesis.planet(face_width=1e-3),
+        thesis.ring(rim_outer_radius=0.533, face_width=1e-3),
+        3,
+    )
+    kw = {
+        "torque": 100.0,
+        "positions": 9,
+        "cycles": 9,
+        "ring_support": {"pins": 11},
+        "subsystem": "branch",
+        # "fast" fails on this thin rim (a matching point leaves the stored band of the
+        # level-3 ring: a limitation of the pair contact model at that level).
+        "accuracy": "default",
+    }
+    healthy = ring_stresses(ps, **kw)
+    # A tooth's root is most stressed while it is in mesh: tooth n meets the planet
+    # n mesh cycles after tooth 0 (one position per cycle; a passage lasts 1.76 cycles).
+    # Teeth next to the pins (0, 1, 9) also see the rim bending over the pins.
+    for n in range(2, 9):
+        assert abs(int(np.argmax(healthy.root[:, n])) - n) <= 1, n
+    cracked = ring_stresses(
+        ps, cracks={"ring": ox.Crack(length=5e-3, angle_deg=60.0, tooth=4)}, **kw
+    )
+    assert cracked.root[:, 4].max() > healthy.root[:, 4].max()
+    # Far from the crack the stresses hardly change.
+    np.testing.assert_allclose(cracked.root[:, 8], healthy.root[:, 8], rtol=0.05)
+    with pytest.raises(ox.InputError, match="teeth"):
+        ring_stresses(ps, teeth=[120], **kw)
+    with pytest.raises(ox.InputError, match="ring"):
+        ring_stresses(ps, torque=100.0, subsystem="sun_planet")

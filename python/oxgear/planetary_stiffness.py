@@ -42,7 +42,7 @@ from .geometry import Crack, PlanetarySet
 from .results import Result
 from .stiffness import ACCURACIES, _crack_arg, _progress_callback
 
-__all__ = ["PlanetaryStiffness", "planetary_stiffness"]
+__all__ = ["PlanetaryStiffness", "RingStresses", "planetary_stiffness", "ring_stresses"]
 
 SUBSYSTEMS = ("overall", "branch", "sun_planet", "ring_planet")
 INPUTS = ("sun", "carrier", "planet")
@@ -233,6 +233,96 @@ def _crack_args(ps: PlanetarySet, cracks, planets: list[int]):
     return sun, ring, planet, info
 
 
+def _set_model(
+    ps: PlanetarySet,
+    torque: float = 300.0,
+    positions: int = 72,
+    cycles: float = 2.0,
+    input: str | None = None,
+    carrier=None,
+    ring_support=None,
+    cracks: dict | None = None,
+    subsystem: str = "overall",
+    planets=None,
+    accuracy: str = "default",
+    level: int | None = None,
+):
+    """The engine model and the validated arguments (see planetary_stiffness)."""
+    if not isinstance(ps, PlanetarySet):
+        raise InputError(f"ps = {ps!r}: must be an oxgear.PlanetarySet")
+    torque = v.positive("torque", torque)
+    n_pos = v.integer("positions", positions, lo=1)
+    cycles = v.positive("cycles", cycles)
+    v.choice("subsystem", subsystem, SUBSYSTEMS)
+    v.choice("accuracy", accuracy, ACCURACIES)
+    if input is None:
+        input = "planet" if subsystem == "ring_planet" else "sun"
+    v.choice("input", input, INPUTS)
+    if (input == "planet") != (subsystem == "ring_planet"):
+        raise InputError(
+            f"input = {input!r} with subsystem = {subsystem!r}: the ring-planet sub-system "
+            "takes its torque on the planet hub (input='planet'); the others on the sun or, "
+            "for 'overall' and 'branch', the carrier"
+        )
+    if subsystem == "sun_planet" and input != "sun":
+        raise InputError("subsystem = 'sun_planet' takes its torque on the sun (input='sun')")
+    n = ps.n_planets
+    if planets is None:
+        planet_list = list(range(1, n + 1)) if subsystem == "overall" else [1]
+    else:
+        planet_list = [int(p) for p in v.finite_array("planets", planets, ndim=1, dtype=int)]
+        for p in planet_list:
+            if not 1 <= p <= n:
+                raise InputError(f"planets: planet {p} is not in 1..{n}")
+        if len(set(planet_list)) != len(planet_list):
+            raise InputError(f"planets = {planet_list}: a planet is listed twice")
+        if subsystem == "ring_planet" and len(planet_list) != 1:
+            raise InputError("subsystem = 'ring_planet': exactly one planet")
+    arm, bearing, sun_bearing = _carrier_args(ps, carrier)
+    support, pins = _ring_support_args(ps, ring_support)
+    sun_c, ring_c, planet_c, crack_info = _crack_args(ps, cracks, planet_list)
+    mesh_cycle = 2 * math.pi / ps.ring.teeth
+    angles = (cycles * mesh_cycle) * np.arange(n_pos) / n_pos
+    materials = [
+        (g.material.youngs_modulus, g.material.poisson_ratio) for g in (ps.sun, ps.planet, ps.ring)
+    ]
+    model = _oxgear.FeSetModel(
+        ps._core,
+        materials,
+        np.ascontiguousarray(angles),
+        subsystem,
+        [p - 1 for p in planet_list],
+        input,
+        accuracy,
+        None if level is None else v.integer("level", level, lo=1, hi=8),
+        None,
+        support,
+        pins,
+        arm,
+        bearing,
+        sun_bearing,
+        sun_c,
+        ring_c,
+        planet_c,
+    )
+    args = {
+        "torque": torque,
+        "n_pos": n_pos,
+        "cycles": cycles,
+        "input": input,
+        "subsystem": subsystem,
+        "planet_list": planet_list,
+        "arm": arm,
+        "bearing": bearing,
+        "sun_bearing": sun_bearing,
+        "support": support,
+        "pins": pins,
+        "crack_info": crack_info,
+        "accuracy": accuracy,
+    }
+    return model, args
+
+
 def planetary_stiffness(
     ps: PlanetarySet,
     torque: float = 300.0,
@@ -304,63 +394,24 @@ def planetary_stiffness(
     ConvergenceError
         A contact problem that did not settle (the message names the carrier angle).
     """
-    if not isinstance(ps, PlanetarySet):
-        raise InputError(f"ps = {ps!r}: must be an oxgear.PlanetarySet")
-    torque = v.positive("torque", torque)
-    n_pos = v.integer("positions", positions, lo=1)
-    cycles = v.positive("cycles", cycles)
-    v.choice("subsystem", subsystem, SUBSYSTEMS)
-    v.choice("accuracy", accuracy, ACCURACIES)
-    if input is None:
-        input = "planet" if subsystem == "ring_planet" else "sun"
-    v.choice("input", input, INPUTS)
-    if (input == "planet") != (subsystem == "ring_planet"):
-        raise InputError(
-            f"input = {input!r} with subsystem = {subsystem!r}: the ring-planet sub-system "
-            "takes its torque on the planet hub (input='planet'); the others on the sun or, "
-            "for 'overall' and 'branch', the carrier"
-        )
-    if subsystem == "sun_planet" and input != "sun":
-        raise InputError("subsystem = 'sun_planet' takes its torque on the sun (input='sun')")
-    n = ps.n_planets
-    if planets is None:
-        planet_list = list(range(1, n + 1)) if subsystem == "overall" else [1]
-    else:
-        planet_list = [int(p) for p in v.finite_array("planets", planets, ndim=1, dtype=int)]
-        for p in planet_list:
-            if not 1 <= p <= n:
-                raise InputError(f"planets: planet {p} is not in 1..{n}")
-        if len(set(planet_list)) != len(planet_list):
-            raise InputError(f"planets = {planet_list}: a planet is listed twice")
-        if subsystem == "ring_planet" and len(planet_list) != 1:
-            raise InputError("subsystem = 'ring_planet': exactly one planet")
-    arm, bearing, sun_bearing = _carrier_args(ps, carrier)
-    support, pins = _ring_support_args(ps, ring_support)
-    sun_c, ring_c, planet_c, crack_info = _crack_args(ps, cracks, planet_list)
-    mesh_cycle = 2 * math.pi / ps.ring.teeth
-    angles = (cycles * mesh_cycle) * np.arange(n_pos) / n_pos
-    materials = [
-        (g.material.youngs_modulus, g.material.poisson_ratio) for g in (ps.sun, ps.planet, ps.ring)
-    ]
-    model = _oxgear.FeSetModel(
-        ps._core,
-        materials,
-        np.ascontiguousarray(angles),
-        subsystem,
-        [p - 1 for p in planet_list],
+    model, a = _set_model(
+        ps,
+        torque,
+        positions,
+        cycles,
         input,
+        carrier,
+        ring_support,
+        cracks,
+        subsystem,
+        planets,
         accuracy,
-        None if level is None else v.integer("level", level, lo=1, hi=8),
-        None,
-        support,
-        pins,
-        arm,
-        bearing,
-        sun_bearing,
-        sun_c,
-        ring_c,
-        planet_c,
+        level,
     )
+    torque, n_pos, cycles, input = a["torque"], a["n_pos"], a["cycles"], a["input"]
+    subsystem, planet_list, crack_info = a["subsystem"], a["planet_list"], a["crack_info"]
+    arm, bearing, sun_bearing = a["arm"], a["bearing"], a["sun_bearing"]
+    support, pins, n = a["support"], a["pins"], ps.n_planets
     d = model.sweep(torque, _progress_callback(progress))
     stats = model.stats()
     meshes = list(d["meshes"])
@@ -410,5 +461,105 @@ def planetary_stiffness(
             "seconds_build": stats["seconds_build"],
             "seconds_sweep": d["seconds"],
             "strips_per_position": np.asarray(d["strips"]).tolist(),
+        },
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class RingStresses(Result):
+    """Von Mises stress in the ring over carrier angles (thesis §7.4.2, where to put a
+    strain gauge): the largest nodal value at the root fillets of each listed ring
+    tooth and on the outer rim surface within half a tooth pitch of its centre line.
+    Teeth are numbered in meshing order with planet 1 (tooth n meets it n mesh cycles
+    after tooth 0; with pins, pin 1 sits on tooth 0's centre line)."""
+
+    SCHEMA = {
+        "angle": (("position",), "rad", "carrier angle from the sun-planet 1 pitch point"),
+        "root": (("position", "tooth"), "Pa", "von Mises stress at the tooth root"),
+        "rim": (("position", "tooth"), "Pa", "von Mises stress on the outer rim"),
+        "torsional": (("position",), "N*m/rad", "torsional stiffness at the input hub"),
+        "teeth": (("tooth",), "1", "meshing-order ring tooth"),
+    }
+    angle: np.ndarray
+    root: np.ndarray
+    rim: np.ndarray
+    torsional: np.ndarray
+    teeth: np.ndarray
+    torque: float = 0.0
+    subsystem: str = "overall"
+    cracks: dict = field(default_factory=dict)
+    meta: dict = field(default_factory=dict)
+
+    def plot(self, ax=None, where: str = "root"):
+        """Stress at each tooth's root (or rim) over the carrier angle (MPa)."""
+        v.choice("where", where, ("root", "rim"))
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(7.0, 4.0), layout="constrained")
+        deg = np.degrees(self.angle)
+        data = np.asarray(getattr(self, where))
+        for j, t in enumerate(np.asarray(self.teeth)):
+            ax.plot(deg, data[:, j] / 1e6, label=f"tooth {t}")
+        ax.set_xlabel("carrier angle (deg)")
+        ax.set_ylabel(f"von Mises stress, {where} (MPa)")
+        ax.legend(fontsize="small", ncol=2)
+        return ax
+
+
+def ring_stresses(
+    ps: PlanetarySet,
+    torque: float = 300.0,
+    positions: int = 36,
+    cycles: float = 9.0,
+    teeth=None,
+    input: str | None = None,
+    carrier=None,
+    ring_support=None,
+    cracks: dict | None = None,
+    subsystem: str = "overall",
+    planets=None,
+    accuracy: str = "default",
+    level: int | None = None,
+) -> RingStresses:
+    """Von Mises stress in the ring at the root of each ring tooth in ``teeth``
+    (meshing order, default the 10 teeth from one of 11 pins to the next) and on the
+    rim behind it, over ``positions`` carrier angles of ``cycles`` mesh cycles (default
+    one bay of 9 teeth: one planet passing between two of 11 pins). The loads are the
+    contact strips of every ring-planet mesh of the solved set; the other arguments
+    are those of :func:`planetary_stiffness`."""
+    if teeth is None:
+        teeth = list(range(10))
+    tl = [int(t) for t in v.finite_array("teeth", teeth, ndim=1, dtype=int)]
+    if subsystem == "sun_planet":
+        raise InputError("subsystem = 'sun_planet' has no ring: ring stresses need the ring")
+    model, a = _set_model(
+        ps,
+        torque,
+        positions,
+        cycles,
+        input,
+        carrier,
+        ring_support,
+        cracks,
+        subsystem,
+        planets,
+        accuracy,
+        level,
+    )
+    d = model.ring_stresses(a["torque"], tl)
+    return RingStresses(
+        angle=np.asarray(d["carrier_angle"]),
+        root=np.asarray(d["root"]),
+        rim=np.asarray(d["rim"]),
+        torsional=np.asarray(d["torsional"]),
+        teeth=np.asarray(d["teeth"], dtype=np.int64),
+        torque=a["torque"],
+        subsystem=a["subsystem"],
+        cracks=a["crack_info"],
+        meta={
+            "ring_support": a["support"] if a["pins"] is None else {"pins": a["pins"]},
+            "accuracy": a["accuracy"],
+            "planets": a["planet_list"],
         },
     )

@@ -190,6 +190,29 @@ impl PyFeSetModel {
         Ok(d)
     }
 
+    /// Von Mises stress (Pa) in the ring at the root of each meshing-order ring tooth
+    /// of `teeth` and on the rim behind it, over the model's positions.
+    fn ring_stresses<'py>(
+        &self,
+        py: Python<'py>,
+        torque: f64,
+        teeth: Vec<u32>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let model = self.inner.clone();
+        let t = teeth.clone();
+        let r = detached(py, move || model.ring_stresses(torque, &t))?.py_err(py)?;
+        let p = r.carrier_angle.len();
+        let k = r.teeth.len();
+        let table = |v: Vec<f64>| Array2::from_shape_vec((p, k), v).expect("P x teeth");
+        let d = PyDict::new(py);
+        d.set_item("carrier_angle", r.carrier_angle.into_pyarray(py))?;
+        d.set_item("teeth", r.teeth)?;
+        d.set_item("root", table(r.root).into_pyarray(py))?;
+        d.set_item("rim", table(r.rim).into_pyarray(py))?;
+        d.set_item("torsional", r.torsional.into_pyarray(py))?;
+        Ok(d)
+    }
+
     /// The curve at `torque` (N m on the input member) over the model's positions.
     #[pyo3(signature = (torque, progress=None))]
     fn sweep<'py>(

@@ -35,6 +35,7 @@
 
 pub mod qp;
 pub mod solve;
+pub mod stress;
 
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -48,6 +49,7 @@ use crate::mesh::PinHoles;
 use crate::stiffness::{BodyStats, Hub, PairCrack, PairModel, PairSpec, StripSettings, Support};
 
 pub use solve::{solve_set_position, Dof, MeshAt, MeshKind, SetPositionResult, Translations};
+pub use stress::RingStresses;
 
 /// Which member carries the input torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

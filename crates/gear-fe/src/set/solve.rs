@@ -24,6 +24,7 @@ use faer::Mat;
 
 use super::qp::{solve_blocks, Block};
 
+use crate::contact::StripLoad;
 use crate::fe_error::{FeError, FeResult};
 use crate::geometry::Vec2;
 use crate::stiffness::zones::{make_strips, usable_points, zone_extent, Matching, Strip, Zone};
@@ -154,6 +155,9 @@ pub struct SetPositionResult {
     pub zones: Vec<SetZoneResult>,
     pub strips: usize,
     pub rounds: usize,
+    /// The loaded strips on the driven body of each mesh (planet or ring, in its own
+    /// frame, pushed along the load's direction) with their forces (N).
+    pub driven_loads: Vec<(MeshKind, StripLoad, f64)>,
 }
 
 struct Grid {
@@ -578,7 +582,14 @@ pub fn solve_set_position(
                 force: f,
             });
         }
+        let driven_loads = strips
+            .iter()
+            .zip(&sol.force)
+            .filter(|(_, &f)| f > 0.0)
+            .map(|(st, &f)| (meshes[zones[st.zone].mesh].kind, st.loads[1], f))
+            .collect();
         return Ok(SetPositionResult {
+            driven_loads,
             rigid: sol.q[..dofs.len()].to_vec(),
             zones: zres,
             strips: strips.len(),
