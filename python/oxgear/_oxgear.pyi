@@ -411,3 +411,30 @@ class RingModel:
 def rayleigh_from_ratios(
     zeta1: float, omega1: float, zeta2: float, omega2: float
 ) -> tuple[float, float]: ...
+
+class FeSetModel:
+    """FE model of a planetary set (issue 5); used by oxgear.planetary_stiffness."""
+
+    def __init__(
+        self,
+        ps: PlanetarySet,
+        materials: list[tuple[float, float]],
+        positions: npt.NDArray[np.float64],
+        subsystem: str,
+        planets: list[int],
+        input: str,
+        accuracy: str = "default",
+        level: int | None = None,
+        strips: tuple[int, int] | None = None,
+        ring_support: str = "rim",
+        pins: tuple[list[float], float, float | None, float | None] | None = None,
+        arm_stiffness: float | None = None,
+        planet_bearing: float | None = None,
+        sun_bearing: float | None = None,
+        sun_crack: tuple[float, float, int] | None = None,
+        ring_crack: tuple[float, float, int] | None = None,
+        planet_crack: tuple[int, str, tuple[float, float, int]] | None = None,
+    ) -> None: ...
+    def stats(self) -> dict[str, Any]: ...
+    def sweep(self, torque: float, progress: Any | None = None) -> dict[str, Any]: ...
+    def ring_stresses(self, torque: float, teeth: list[int]) -> dict[str, Any]: ...
