@@ -42,6 +42,7 @@ pub struct QpSolution {
 /// Solves the decomposed problem. `h[k]` is column k of H (length n); the first
 /// `r.len()` unknowns carry the loads `r`, the others are springs of stiffness `k`.
 /// `q0` is a starting point (e.g. the previous regridding round).
+#[allow(clippy::too_many_arguments)]
 pub fn solve_blocks(
     n: usize,
     blocks: &[Block],
@@ -75,7 +76,7 @@ pub fn solve_blocks(
     }
     for (a, f) in fallback.iter_mut().enumerate() {
         *f = if a < nr { 0.01 * *f } else { k[a - nr] };
-        if !(*f > 0.0) {
+        if f.is_nan() || *f <= 0.0 {
             *f = 1.0;
         }
     }

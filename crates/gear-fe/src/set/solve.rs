@@ -243,7 +243,7 @@ fn springs(c: &[f64; 4], planet: Option<usize>) -> Vec<Unknown> {
     let r = (0.25 * (a - d) * (a - d) + b * b).sqrt();
     let mut out = Vec::new();
     for lam in [m + r, m - r] {
-        if !(lam > 1e-12 * (m + r)) {
+        if lam.is_nan() || lam <= 1e-12 * (m + r) {
             continue;
         }
         let v = if b.abs() > 1e-300 {
