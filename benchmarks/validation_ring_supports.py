@@ -118,32 +118,46 @@ if "flex" in PARTS:
     save()
 
 if "revolution" in PARTS:
-    print("one carrier revolution, 11 pins (thin rim), 2 positions per mesh cycle")
+    # One carrier revolution on 11 pins (thin rim). A full revolution would load all 99
+    # ring teeth (more than 10 GB of influence coefficients at the default level), so
+    # two bays are computed, the 11-fold symmetry of the pinned ring (99 = 11 x 9 teeth)
+    # is checked on the second bay, and the revolution is the first bay repeated.
+    print("one carrier revolution, 11 pins (thin rim), from two bays")
     ps = ring_set(THIN)
-    r = rp(ps, 2 * 99, 99, ring_support={"pins": 11})
-    k = r.torsional
+    r = rp(ps, 2 * NB, 2 * BAY, ring_support={"pins": 11})
+    k2 = r.torsional
+    bay1, bay2 = k2[:NB], k2[NB:]
+    sym = float(np.max(np.abs(bay2 / bay1 - 1)))
+    k = np.tile(bay1, 11)
+    angle = np.arange(k.size) * 2 * np.pi / k.size
     spec = np.abs(np.fft.rfft(k - k.mean())) / k.size * 2
     order = np.arange(spec.size)  # per carrier revolution
-    # Peaks: the pin-pass modulation, seen on the single-contact samples (one per cycle).
-    single = k[::2]
-    peaks = int(np.sum((single > np.roll(single, 1)) & (single >= np.roll(single, -1))))
+    # Peaks of the pin modulation: the mean over each mesh cycle (4 samples) removes
+    # the single/double-contact ripple; count its local maxima over the revolution.
+    cyc = k.reshape(-1, 4).mean(axis=1)
+    peaks = int(np.sum((cyc > np.roll(cyc, 1)) & (cyc >= np.roll(cyc, -1))))
     top = order[np.argsort(spec)[::-1][:6]].tolist()
     data["revolution"] = {
-        "torsional": k.tolist(),
+        "bay_symmetry": sym,
+        "two_bays": k2.tolist(),
         "spectrum": spec.tolist(),
-        "peaks_single_contact": peaks,
+        "peaks_per_revolution": peaks,
         "top_orders": top,
+        "amplitude": {str(o): float(spec[o]) for o in (11, 22, 33, 99)},
     }
     print(
-        f"  local maxima of the pitch-point samples per revolution: {peaks}; "
-        f"largest spectral lines at orders {top}"
+        f"  bay 2 vs bay 1: {sym:.2e}; cycle-mean peaks per revolution: {peaks}; "
+        f"largest spectral lines at orders {top}; amplitudes 11/22/33/99: "
+        f"{[round(spec[o] / 1e6, 3) for o in (11, 22, 33, 99)]} MN·m/rad"
     )
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), layout="constrained")
-    a1.plot(np.degrees(r.angle), k / 1e6, lw=0.8)
+    a1.plot(np.degrees(angle), k / 1e6, lw=0.8)
     a1.set_xlabel("carrier angle (deg)")
     a1.set_ylabel("MN·m/rad")
-    a2.stem(order[1:], spec[1:] / 1e6)
-    a2.set_xlim(0, 99)
+    a1.set_title(
+        "ring-planet stiffness over one carrier revolution, 11 rigid pins", fontsize="small"
+    )
+    a2.stem(order[1:120], spec[1:120] / 1e6)
     a2.set_xlabel("order per carrier revolution")
     a2.set_ylabel("amplitude (MN·m/rad)")
     fig.savefig(FIG / "ring_supports_revolution.png", dpi=110)

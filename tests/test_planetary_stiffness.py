@@ -184,3 +184,32 @@ def test_ring_root_stress_follows_the_planet_and_the_crack_raises_it():
         ring_stresses(ps, teeth=[120], **kw)
     with pytest.raises(ox.InputError, match="ring"):
         ring_stresses(ps, torque=100.0, subsystem="sun_planet")
+
+
+def test_ring_supports_order_as_the_physics_says():
+    # Thesis Chapter 5 directions (ring-planet sub-system, one position mid-bay of 11
+    # pins): the thin rim is stiffer than the thick one under a fixed rim (by ~1.1);
+    # stiffer pins give a stiffer mesh, approaching the rigid pins from below.
+    def k(rim, support=None):
+        ps = ox.PlanetarySet(
+            thesis.sun(face_width=1e-3),
+            thesis.planet(face_width=1e-3),
+            thesis.ring(rim_outer_radius=rim, face_width=1e-3),
+            3,
+        )
+        r = ox.planetary_stiffness(
+            ps,
+            torque=100.0 * 39 / 21,
+            positions=1,
+            cycles=1,
+            subsystem="ring_planet",
+            ring_support=support,
+            accuracy="fast",
+        )
+        return float(r.torsional[0])
+
+    ratio = k(0.533) / k(0.609)
+    assert 1.05 < ratio < 1.15, ratio
+    pins = [k(0.609, {"pins": 11, "stiffness": s}) for s in (1e7, 1e8, 1e9)]
+    rigid = k(0.609, {"pins": 11})
+    assert pins[0] < pins[1] < pins[2] < rigid
