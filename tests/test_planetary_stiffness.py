@@ -186,6 +186,7 @@ def test_ring_root_stress_follows_the_planet_and_the_crack_raises_it():
         ring_stresses(ps, torque=100.0, subsystem="sun_planet")
 
 
+@pytest.mark.slow
 def test_ring_supports_order_as_the_physics_says():
     # Thesis Chapter 5 directions (ring-planet sub-system, one position mid-bay of 11
     # pins): the thin rim is stiffer than the thick one under a fixed rim (by ~1.1);
