@@ -311,9 +311,12 @@ pub fn solve_set_position(
                 mesh.planet + 1
             )));
         }
+        // As for a pair (stiffness::position): a floor keeps a pair whose closest
+        // approach at a rounded tip comes out a few micrometres high.
+        let reach = (4.0 * mesh.g_lim).max(5e-4 * mesh.bodies[0].spec.gear.spec.module);
         for z in &mesh.zones {
             let o = z.gap - z.lever * closing;
-            if o < 4.0 * mesh.g_lim {
+            if o < reach {
                 zones.push(SZone {
                     mesh: m,
                     zone: z.clone(),
