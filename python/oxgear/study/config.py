@@ -203,9 +203,10 @@ SCHEMA = Table(
                 ),
                 "accuracy": Field(
                     "str",
-                    "normal",
-                    "FE accuracy level (FE only)",
-                    choices=("coarse", "normal", "fine"),
+                    "default",
+                    "FE accuracy (FE only): fast = level 3, default = level 5 (about 0.3 % "
+                    "above the converged stiffness), fine = level 8",
+                    choices=("fast", "default", "fine"),
                 ),
                 "positions_per_cycle": Field(
                     "int",

@@ -46,6 +46,13 @@ pub struct PlanetaryOptions {
     pub dense_solver: bool,
 }
 
+/// Deflection (m) within which a mesh is at the contact boundary: a flag that flips
+/// there changes the mesh force by at most k·1e-10 m (≈ 0.05 N at 5e8 N/m, 1e-5 of the
+/// thesis's static mesh force) and the damping force for one step. Accepting the
+/// iterate there ends the chattering of a mesh that touches and leaves within one step
+/// (the damping term pushes it across the boundary whichever flag is used).
+pub const SEPARATION_BOUNDARY: f64 = 1e-10;
+
 impl Default for PlanetaryOptions {
     fn default() -> Self {
         Self {
@@ -742,17 +749,21 @@ impl DynamicSystem for PlanetarySystem {
             return Ok(false);
         }
         let (phi, _) = self.frame(t, new.u, new.v);
-        Ok((0..self.meshes.len())
-            .all(|i| self.contact(self.deflection(i, new.u, phi)) == self.mesh_state[i].in_contact))
+        Ok((0..self.meshes.len()).all(|i| {
+            let delta = self.deflection(i, new.u, phi);
+            self.contact(delta) == self.mesh_state[i].in_contact
+                || delta.abs() <= SEPARATION_BOUNDARY
+        }))
     }
 
     fn describe_change(&self, _used: Iterate<'_>, new: Iterate<'_>) -> String {
         let (phi, _) = self.frame(self.last_t, new.u, new.v);
         let flipped: Vec<String> = (0..self.meshes.len())
-            .filter(|&i| {
-                self.contact(self.deflection(i, new.u, phi)) != self.mesh_state[i].in_contact
+            .filter_map(|i| {
+                let delta = self.deflection(i, new.u, phi);
+                (self.contact(delta) != self.mesh_state[i].in_contact)
+                    .then(|| format!("{} at deflection {delta:.3e} m", self.meshes[i].name()))
             })
-            .map(|i| self.meshes[i].name())
             .collect();
         format!(
             "the carrier angle moved by {:.3e} rad (tolerance {:.1e}); contact flags changing: \

@@ -142,8 +142,9 @@ def compute(unit: Unit, inputs) -> dict:
     pair = build_pair(p["pair"])
     ppc = p["positions_per_cycle"]
     c = p["crack"]
+    options = {"accuracy": p["accuracy"]} if p["method"] == "fe" else {}
     if c is None:
-        curve = mesh_stiffness(pair, p["torque"], ppc, 1, method=p["method"])
+        curve = mesh_stiffness(pair, p["torque"], ppc, 1, method=p["method"], **options)
     else:
         crack = Crack(c["length"], c["angle_deg"], c["window_tooth"])
         curve = mesh_stiffness(
@@ -152,6 +153,7 @@ def compute(unit: Unit, inputs) -> dict:
             ppc * c["window_cycles"],
             c["window_cycles"],
             method=p["method"],
+            **options,
             **{f"{c['role']}_crack": crack},
         )
     return {"curve": curve}
