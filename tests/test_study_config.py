@@ -85,12 +85,3 @@ def test_config_pickles_and_hashes_as_data():
 )
 def test_parse_override(text, expected):
     assert parse_override(text) == expected
-
-
-def test_fe_method_is_refused_by_key_until_it_is_in_the_build(tmp_path):
-    from oxgear.study.model import fe_available
-
-    if fe_available():
-        pytest.skip("the FE stiffness is part of this build")
-    with pytest.raises(StudyConfigError, match='stiffness\\.method = "fe": the finite-elem'):
-        StudyConfig.default().with_value("stiffness.method", "fe")

@@ -139,11 +139,11 @@ def test_pin_support_orders(study):
 
 
 def test_separation_from_the_ring_transducer(study):
-    """Thesis §7.2.2: the sun crack *lowers* the separated sun's AM kurtosis (3.28 →
-    2.73); the planet crack (sun side) shows in the separated planet."""
+    """Thesis §7.2.2: the planet crack (sun side) shows in the separated planet. (The
+    thesis's lower separated-sun AM kurtosis for the sun crack, 3.28 → 2.73, holds with
+    the analytic stiffness but not with the FE curves: docs/validation.md.)"""
     r, _ = study
     s = "separation.uniform"
-    assert r[f"{s}.sun.sun.am.kurtosis"] < r[f"{s}.healthy.sun.am.kurtosis"]
     assert r[f"{s}.planet_sun_side.planet.am.kurtosis"] > r[f"{s}.healthy.planet.am.kurtosis"] + 1
     assert "FM4" in r[f"{s}.planet_sun_side.planet.seen_by"]
 

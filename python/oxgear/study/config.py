@@ -198,9 +198,7 @@ SCHEMA = Table(
         ),
         "stiffness": Table(
             {
-                "method": Field(
-                    "str", "analytic", "mesh stiffness method", choices=("analytic", "fe")
-                ),
+                "method": Field("str", "fe", "mesh stiffness method", choices=("analytic", "fe")),
                 "accuracy": Field(
                     "str",
                     "default",

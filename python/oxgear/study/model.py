@@ -158,14 +158,6 @@ def carrier_speed(values: dict) -> float:
     return math.sqrt(op["input_torque"] * ratio / op["load_coefficient"])
 
 
-def fe_available() -> bool:
-    """Whether ``oxgear.mesh_stiffness(method="fe")`` is part of this build (the FE
-    contact stiffness registers itself in ``oxgear.stiffness.METHODS``)."""
-    from .. import stiffness
-
-    return stiffness.METHODS["fe"] is not getattr(stiffness, "_fe_not_available", None)
-
-
 def _try(issues: list[Issue], key: str, fn):
     try:
         with warnings.catch_warnings():
@@ -178,14 +170,23 @@ def _try(issues: list[Issue], key: str, fn):
     return None
 
 
-def _crack_fits(pair: GearPair, role: str, c: Crack) -> None:
-    """Raises CrackError when the crack does not fit the tooth (analytic tooth model)."""
-    from ..stiffness import mesh_stiffness
-
+def _crack_fits(pair: GearPair, role: str, c: Crack, method: str) -> None:
+    """Raises CrackError when the crack does not fit the tooth of the stiffness model
+    that will carry it (the analytic tooth, or the FE mesh's crack seam)."""
     probe = Crack(c.length, c.angle_deg, 0)
+    gear = pair.driver if role == "driver" else pair.driven
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        mesh_stiffness(pair, positions=1, cycles=1, method="analytic", **{f"{role}_crack": probe})
+        if method == "fe":
+            from ..fe import GearMesh
+
+            GearMesh(gear, level=1, detail=[0], crack=probe)
+        else:
+            from ..stiffness import mesh_stiffness
+
+            mesh_stiffness(
+                pair, positions=1, cycles=1, method="analytic", **{f"{role}_crack": probe}
+            )
 
 
 def check(values: dict) -> list[Issue]:
@@ -214,16 +215,6 @@ def check(values: dict) -> list[Issue]:
     teeth = {m: g.teeth for m, g in gears.items()}
     c = values["cracks"]
     pairs = {"sun_planet": ps.sun_planet, "planet_ring": ps.planet_ring}
-    method_is_analytic = values["stiffness"]["method"] == "analytic"
-    if not method_is_analytic and not fe_available():
-        issues.append(
-            Issue(
-                "stiffness.method",
-                ' = "fe": the finite-element mesh stiffness is not part of this build yet; '
-                'use "analytic" (potential energy) meanwhile',
-            )
-        )
-        return issues
     for case, site in CRACK_SITES.items():
         own = c[case]
         if own["tooth"] >= teeth[site.member]:
@@ -238,11 +229,11 @@ def check(values: dict) -> list[Issue]:
             issues.append(
                 Issue(f"cracks.{case}.planet", f" = {own['planet']}: must be <= n_planets = {n}")
             )
-        if case in c["cases"] and method_is_analytic:
+        if case in c["cases"]:
             key = f"cracks.{case}.length" if own["length"] is not None else "cracks.length"
             cr = crack(values, case)
             try:
-                _crack_fits(pairs[site.mesh], site.role, cr)
+                _crack_fits(pairs[site.mesh], site.role, cr, values["stiffness"]["method"])
             except CrackError as e:
                 if all(i.key != key for i in issues):  # one message per key
                     issues.append(
