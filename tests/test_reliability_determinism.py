@@ -26,6 +26,17 @@ SNIPPETS = {
         s = m.solve([(node, *(-1000.0 * normal))])
         arrays = [s.displacement, s.von_mises]
     """,
+    "fe_mesh_stiffness": """
+        r = ox.mesh_stiffness(ox.thesis.sun_planet_pair(), torque=100.0, positions=8,
+                              cycles=1, driver_crack=ox.Crack(5e-3, 60.0, 0),
+                              method="fe", accuracy="fast")
+        arrays = [r.torsional, r.load_sharing, r.transmission_error]
+    """,
+    "fe_planetary_set": """
+        r = ox.planetary_stiffness(ox.thesis.planetary_set(), torque=300.0, positions=4,
+                                   cycles=1, accuracy="fast")
+        arrays = [r.torsional, r.load_sharing]
+    """,
     "spur_dynamics": """
         sp = ox.dynamics.SpurPair(ox.thesis.spur_pair_type1())
         out = sp.simulate(duration=0.01, dt=1e-5)
