@@ -212,7 +212,7 @@ def build_parser() -> argparse.ArgumentParser:
         "pair's Models I/II, the planetary dynamics and the flexible ring; the torsional "
         "signal, ring transducers and sun probe measured and diagnosed. Writes "
         "report.html, report.md (what was simulated, what was found, which crack each "
-        "signal shows), figures/ and data/ into --out; about a minute on two cores with "
+        "signal shows), figures/ and data/ into --out; about 75 s on two cores with "
         "a cold cache.",
     )
     _add_run_options(d, "oxgear-demo")
