@@ -17,11 +17,11 @@ use crate::errors::{detached, oxgear_err, PyResultExt};
 use crate::geometry::PyGearPair;
 
 /// (length m, angle deg, tooth).
-type CrackArg = (f64, f64, u32);
-/// ("hub" | "rim") or ("pins", angles_deg, hole_radius, circle_radius, stiffness).
-type PinsArg = (Vec<f64>, f64, Option<f64>, Option<f64>);
+pub(crate) type CrackArg = (f64, f64, u32);
+/// (angles_deg, hole_radius, circle_radius, stiffness) of pin holes through a ring rim.
+pub(crate) type PinsArg = (Vec<f64>, f64, Option<f64>, Option<f64>);
 
-fn crack(c: Option<CrackArg>) -> Option<PairCrack> {
+pub(crate) fn crack(c: Option<CrackArg>) -> Option<PairCrack> {
     c.map(|(length, angle_deg, tooth)| PairCrack {
         length,
         angle: angle_deg.to_radians(),

@@ -7,7 +7,7 @@ use gear_fe::mesh::PinHoles;
 use gear_fe::set::{
     CarrierSpec, Input, PlanetSide, SetCracks, SetCurve, SetModel, SetSpec, Subsystem,
 };
-use gear_fe::stiffness::{Accuracy, PairCrack, StripSettings, Support};
+use gear_fe::stiffness::{Accuracy, StripSettings, Support};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -16,18 +16,7 @@ use pyo3::types::PyDict;
 use crate::errors::{detached, oxgear_err, PyResultExt};
 use crate::geometry::PyPlanetarySet;
 
-/// (length m, angle deg, tooth).
-type CrackArg = (f64, f64, u32);
-/// (angles_deg, hole_radius, circle_radius, stiffness).
-type PinsArg = (Vec<f64>, f64, Option<f64>, Option<f64>);
-
-fn crack(c: Option<CrackArg>) -> Option<PairCrack> {
-    c.map(|(length, angle_deg, tooth)| PairCrack {
-        length,
-        angle: angle_deg.to_radians(),
-        tooth,
-    })
-}
+use crate::contact::{crack, CrackArg, PinsArg};
 
 /// The FE model of a planetary set (engine object; used by
 /// `oxgear.planetary_stiffness`).
