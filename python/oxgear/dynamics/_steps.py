@@ -1,6 +1,6 @@
 """Checks shared by the time integrators' ``simulate``: the step count, whether the
-step resolves the mesh period, and the memory of the recorded samples — refused up
-front with what to change, before any integration."""
+step resolves the mesh period, the memory of the recorded samples, the scheme and the
+start state — refused up front with what to change, before any integration."""
 
 from __future__ import annotations
 
@@ -8,6 +8,8 @@ import math
 
 from .. import _validate as v
 from ..errors import InputError, ResourceError
+
+SCHEMES = ("newmark", "hht", "generalized_alpha")
 
 #: Steps one simulate() call may take (about 1 h of wall time at 1e-5 s steps).
 MAX_STEPS = 1e9
@@ -69,3 +71,34 @@ def plan(
             f"{samples * bytes_per_sample / 1e9:.1f} GB; raise output_every"
         )
     return dt, n_steps, every
+
+
+def scheme_value(scheme: str, alpha, rho_inf) -> float:
+    """The scheme's parameter: 0 for Newmark, HHT's α in [0, 1/3], generalised-α's ρ∞
+    in [0, 1]."""
+    v.choice("scheme", scheme, SCHEMES)
+    if scheme == "hht":
+        return v.real("alpha", alpha, lo=0.0, hi=1.0 / 3.0)
+    if scheme == "generalized_alpha":
+        return v.real("rho_inf", rho_inf, lo=0.0, hi=1.0)
+    return 0.0
+
+
+def start_state(start: str, initial_state, labels) -> tuple[list | None, list | None]:
+    """``(u0, v0)`` for ``start = "state"`` (two sequences of ``len(labels)``), else
+    ``(None, None)``."""
+    v.choice("start", start, ("steady", "rest", "state"))
+    if start != "state":
+        return None, None
+    if initial_state is None:
+        raise InputError('start = "state" needs initial_state = (displacement, velocity)')
+    try:
+        u0, v0 = initial_state
+    except (TypeError, ValueError):
+        raise InputError("initial_state: must be (displacement, velocity)") from None
+    u0 = v.finite_array("initial_state[0]", u0, ndim=1)
+    v0 = v.finite_array("initial_state[1]", v0, ndim=1)
+    n = len(labels)
+    if u0.size != n or v0.size != n:
+        raise InputError(f"initial_state: two arrays of {n} ({', '.join(labels)}) expected")
+    return u0.tolist(), v0.tolist()

@@ -28,7 +28,6 @@ from .tables import StiffnessTable
 
 __all__ = ["PlanetaryModel"]
 
-_SCHEMES = ("newmark", "hht", "generalized_alpha")
 _FRAMES = ("carrier", "nominal")
 #: Drive line of thesis Chapter 4 / Appendix C (Chapter 6 prints none).
 DRIVE_LINE = {
@@ -543,26 +542,8 @@ class PlanetaryModel:
             bytes_per_sample=(3 * dim + 10 * self.n_planets) * 8,
         )
         v.integer("max_iterations", max_iterations, lo=1, hi=10_000)
-        v.choice("start", start, ("steady", "rest", "state"))
-        v.choice("scheme", scheme, _SCHEMES)
-        value = {
-            "newmark": 0.0,
-            "hht": v.real("alpha", alpha, lo=0.0, hi=1.0 / 3.0),
-            "generalized_alpha": v.real("rho_inf", rho_inf, lo=0.0, hi=1.0),
-        }[scheme]
-        u0 = v0 = None
-        if start == "state":
-            if initial_state is None:
-                raise InputError('start = "state" needs initial_state = (displacement, velocity)')
-            try:
-                u0, v0 = initial_state
-            except (TypeError, ValueError):
-                raise InputError("initial_state: must be (displacement, velocity)") from None
-            u0 = v.finite_array("initial_state[0]", u0, ndim=1)
-            v0 = v.finite_array("initial_state[1]", v0, ndim=1)
-            if u0.size != dim or v0.size != dim:
-                raise InputError(f"initial_state: two arrays of {dim} (dof_labels) expected")
-            u0, v0 = u0.tolist(), v0.tolist()
+        value = _steps.scheme_value(scheme, alpha, rho_inf)
+        u0, v0 = _steps.start_state(start, initial_state, self.dof_labels)
         angle = v.real("initial_angle", initial_angle)
         out = self._core.simulate(
             n_steps, dt, scheme, value, int(max_iterations), every, start, angle, u0, v0

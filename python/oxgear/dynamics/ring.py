@@ -19,6 +19,7 @@ from .. import _oxgear
 from .. import _validate as v
 from ..errors import InputError, ResourceError
 from ..geometry import Gear
+from . import _steps
 from .modes import Modes, _multiplicities
 from .ring_loads import RingLoads
 from .ring_response import RingResponse
@@ -35,7 +36,6 @@ QUANTITIES = {
     "tangential_acceleration": "m/s²",
     "hoop_strain": "1",
 }
-_SCHEMES = ("newmark", "hht", "generalized_alpha")
 #: Refuse sensor records larger than this (bytes).
 _MAX_RECORD_BYTES = 4e9
 #: Default damping: this ratio at the lowest natural frequency f1 and at 10·f1.
@@ -417,14 +417,9 @@ class RingModel:
         names = [s.name for s in sensors]
         if len(set(names)) != len(names):
             raise InputError(f"sensors: names must be unique, got {names}")
-        v.choice("scheme", scheme, _SCHEMES)
+        value = _steps.scheme_value(scheme, alpha, rho_inf)
         v.choice("start", start, ("static", "rest"))
         every = v.integer("output_every", output_every, lo=1)
-        value = {
-            "newmark": 0.0,
-            "hht": v.real("alpha", alpha, lo=0.0, hi=1.0 / 3.0),
-            "generalized_alpha": v.real("rho_inf", rho_inf, lo=0.0, hi=1.0),
-        }[scheme]
         records = (loads.t.size - 1) // every + 1
         if records * max(len(sensors), 1) * 8 > _MAX_RECORD_BYTES:
             raise ResourceError(

@@ -26,8 +26,6 @@ from .tables import (
 
 __all__ = ["SpurPair"]
 
-_SCHEMES = ("newmark", "hht", "generalized_alpha")
-
 
 def _pair_of(name: str, value, positive: bool) -> tuple[float, float]:
     """A float for both gears, or a (pinion, gear) pair."""
@@ -302,26 +300,8 @@ class SpurPair:
             bytes_per_sample=260,
         )
         v.integer("max_iterations", max_iterations, lo=1, hi=10_000)
-        v.choice("start", start, ("steady", "rest", "state"))
-        v.choice("scheme", scheme, _SCHEMES)
-        value = {
-            "newmark": 0.0,
-            "hht": v.real("alpha", alpha, lo=0.0, hi=1.0 / 3.0),
-            "generalized_alpha": v.real("rho_inf", rho_inf, lo=0.0, hi=1.0),
-        }[scheme]
-        u0 = v0 = None
-        if start == "state":
-            if initial_state is None:
-                raise InputError('start = "state" needs initial_state = (displacement, velocity)')
-            try:
-                u0, v0 = initial_state
-            except (TypeError, ValueError):
-                raise InputError("initial_state: must be (displacement, velocity)") from None
-            u0 = v.finite_array("initial_state[0]", u0, ndim=1)
-            v0 = v.finite_array("initial_state[1]", v0, ndim=1)
-            if u0.size != 6 or v0.size != 6:
-                raise InputError(f"initial_state: two arrays of 6 ({', '.join(DOF)}) expected")
-            u0, v0 = [float(x) for x in u0], [float(x) for x in v0]
+        value = _steps.scheme_value(scheme, alpha, rho_inf)
+        u0, v0 = _steps.start_state(start, initial_state, DOF)
         out = self._core.simulate(
             n_steps,
             dt,
