@@ -27,6 +27,7 @@ use super::qp::{solve_blocks, Block};
 use crate::contact::StripLoad;
 use crate::fe_error::{FeError, FeResult};
 use crate::geometry::Vec2;
+use crate::stiffness::position::{regrid, Grid};
 use crate::stiffness::zones::{make_strips, usable_points, zone_extent, Matching, Strip, Zone};
 use crate::stiffness::{GearBody, StripSettings};
 
@@ -158,14 +159,6 @@ pub struct SetPositionResult {
     /// The loaded strips on the driven body of each mesh (planet or ring, in its own
     /// frame, pushed along the load's direction) with their forces (N).
     pub driven_loads: Vec<(MeshKind, StripLoad, f64)>,
-}
-
-struct Grid {
-    lo: f64,
-    hi: f64,
-    n: usize,
-    coarse: bool,
-    shrinks: u32,
 }
 
 /// The body compliance between strips `obs` and `loads` (flattened over meshes;
@@ -342,13 +335,7 @@ pub fn solve_set_position(
     let mut active: Vec<bool> = (0..zones.len()).map(|zi| offset[zi] < g_of(zi)).collect();
     let mut grids: Vec<Grid> = ranges
         .iter()
-        .map(|&(lo, hi)| Grid {
-            lo,
-            hi,
-            n: settings.coarse,
-            coarse: true,
-            shrinks: 0,
-        })
+        .map(|&range| Grid::coarse(range, settings, 0))
         .collect();
     // Unknowns: the rigid ones, then the spring translations of pins and sun.
     let mut unknowns: Vec<Unknown> = dofs.iter().map(|&d| Unknown::Rigid(d)).collect();
@@ -436,61 +423,15 @@ pub fn solve_set_position(
             );
         }
 
-        let mut changed = false;
-        for (zi, r) in span.iter().enumerate() {
-            if r.is_empty() {
-                continue;
-            }
-            let idx: Vec<usize> = r.clone().filter(|&k| loaded(k)).collect();
-            let g = &grids[zi];
-            let w = (g.hi - g.lo) / g.n as f64;
-            if idx.is_empty() {
-                if !g.coarse {
-                    grids[zi] = Grid {
-                        lo: ranges[zi].0,
-                        hi: ranges[zi].1,
-                        n: settings.coarse,
-                        coarse: true,
-                        shrinks: g.shrinks,
-                    };
-                    changed = true;
-                }
-                continue;
-            }
-            let (a, b) = (idx[0], *idx.last().unwrap());
-            let (ta, tb) = (strips[a].tau - 0.5 * w, strips[b].tau + 0.5 * w);
-            let patch = tb - ta;
-            let z = &zones[zi].zone;
-            let bz = bodies_of(zi);
-            let at_lo = a == r.start && usable_points(z, bz, strips[a].tau - w).is_some();
-            let at_hi = b == r.end - 1 && usable_points(z, bz, strips[b].tau + w).is_some();
-            let margin = (0.2 * patch).max(0.5 * w);
-            let mut lo = ta - margin;
-            let mut hi = tb + margin;
-            if at_lo {
-                lo = g.lo - patch.max(2.0 * w);
-            }
-            if at_hi {
-                hi = g.hi + patch.max(2.0 * w);
-            }
-            let shrink = !g.coarse && !at_lo && !at_hi && patch < 0.45 * (g.hi - g.lo);
-            let refine = g.coarse || at_lo || at_hi || (shrink && g.shrinks < 2);
-            if refine && hi > lo {
-                if hi - lo < settings.fine as f64 * fine_w_min {
-                    let cm = 0.5 * (lo + hi);
-                    lo = cm - 0.5 * settings.fine as f64 * fine_w_min;
-                    hi = cm + 0.5 * settings.fine as f64 * fine_w_min;
-                }
-                grids[zi] = Grid {
-                    lo,
-                    hi,
-                    n: settings.fine,
-                    coarse: false,
-                    shrinks: g.shrinks + u32::from(shrink),
-                };
-                changed = true;
-            }
-        }
+        let changed = regrid(
+            &mut grids,
+            &span,
+            &strips,
+            loaded,
+            |zi, tau| usable_points(&zones[zi].zone, bodies_of(zi), tau).is_some(),
+            settings,
+            fine_w_min,
+        );
         if changed {
             continue;
         }

@@ -84,14 +84,99 @@ fn compliance(bodies: [&GearBody; 2], obs: &[Strip], loads: &[Strip]) -> FeResul
     Ok(c)
 }
 
-struct Grid {
-    lo: f64,
-    hi: f64,
-    n: usize,
-    coarse: bool,
+/// The strip grid of one contact zone, refined adaptively on its loaded patch.
+pub(crate) struct Grid {
+    pub lo: f64,
+    pub hi: f64,
+    pub n: usize,
+    pub coarse: bool,
     /// Refinements made only to tighten a grid much wider than its patch: capped, so
     /// that a patch whose extent flips by a strip between grids cannot cycle.
-    shrinks: u32,
+    pub shrinks: u32,
+    /// The zone's whole candidate range, covered by its coarse grid.
+    pub range: (f64, f64),
+}
+
+impl Grid {
+    /// The coarse guard grid over a zone's whole candidate range.
+    pub fn coarse(range: (f64, f64), settings: &StripSettings, shrinks: u32) -> Self {
+        Self {
+            lo: range.0,
+            hi: range.1,
+            n: settings.coarse,
+            coarse: true,
+            shrinks,
+            range,
+        }
+    }
+}
+
+/// Regrids every zone on its loaded patch after a contact solution: a zone that lost
+/// its load goes back to the coarse guard strips; a loaded one gets `settings.fine`
+/// strips over its patch (with a margin), extended past an end of its grid when the
+/// patch reaches it and `extends(zone, tau)` says a strip can exist there. `span[zi]`
+/// are the zone's strips in `strips`, `loaded(k)` whether strip k carries load, and
+/// `fine_w_min` the narrowest fine strip. Returns whether any grid changed.
+pub(crate) fn regrid(
+    grids: &mut [Grid],
+    span: &[std::ops::Range<usize>],
+    strips: &[Strip],
+    loaded: impl Fn(usize) -> bool,
+    extends: impl Fn(usize, f64) -> bool,
+    settings: &StripSettings,
+    fine_w_min: f64,
+) -> bool {
+    let mut changed = false;
+    for (zi, r) in span.iter().enumerate() {
+        if r.is_empty() {
+            continue;
+        }
+        let idx: Vec<usize> = r.clone().filter(|&k| loaded(k)).collect();
+        let g = &grids[zi];
+        let w = (g.hi - g.lo) / g.n as f64;
+        let (Some(&a), Some(&b)) = (idx.first(), idx.last()) else {
+            if !g.coarse {
+                grids[zi] = Grid::coarse(g.range, settings, g.shrinks);
+                changed = true;
+            }
+            continue;
+        };
+        let (ta, tb) = (strips[a].tau - 0.5 * w, strips[b].tau + 0.5 * w);
+        let patch = tb - ta;
+        // A patch that reaches the last strip of its grid grows only where a strip
+        // beyond it can exist.
+        let at_lo = a == r.start && extends(zi, strips[a].tau - w);
+        let at_hi = b == r.end - 1 && extends(zi, strips[b].tau + w);
+        let margin = (0.2 * patch).max(0.5 * w);
+        let mut lo = ta - margin;
+        let mut hi = tb + margin;
+        if at_lo {
+            lo = g.lo - patch.max(2.0 * w);
+        }
+        if at_hi {
+            hi = g.hi + patch.max(2.0 * w);
+        }
+        let shrink = !g.coarse && !at_lo && !at_hi && patch < 0.45 * (g.hi - g.lo);
+        let refine = g.coarse || at_lo || at_hi || (shrink && g.shrinks < 2);
+        if refine && hi > lo {
+            let fine_min = settings.fine as f64 * fine_w_min;
+            if hi - lo < fine_min {
+                let c = 0.5 * (lo + hi);
+                lo = c - 0.5 * fine_min;
+                hi = c + 0.5 * fine_min;
+            }
+            grids[zi] = Grid {
+                lo,
+                hi,
+                n: settings.fine,
+                coarse: false,
+                shrinks: g.shrinks + u32::from(shrink),
+                range: g.range,
+            };
+            changed = true;
+        }
+    }
+    changed
 }
 
 /// Solves one position. `zones` are the candidate tooth pairs (with valid closest
@@ -148,13 +233,7 @@ pub fn solve_position(
     }
     let mut grids: Vec<Grid> = ranges
         .iter()
-        .map(|&(lo, hi)| Grid {
-            lo,
-            hi,
-            n: settings.coarse,
-            coarse: true,
-            shrinks: 0,
-        })
+        .map(|&range| Grid::coarse(range, settings, 0))
         .collect();
     let fine_w_min = 1e-6 * m;
     for round in 1..=12 {
@@ -191,69 +270,15 @@ pub fn solve_position(
         let loaded = |k: usize| sol.force[k] > 1e-9 * total;
 
         // Regrid every loaded zone on its patch; extend where the patch reaches an end.
-        let mut changed = false;
-        for (zi, r) in span.iter().enumerate() {
-            if r.is_empty() {
-                continue;
-            }
-            let idx: Vec<usize> = r.clone().filter(|&k| loaded(k)).collect();
-            let g = &grids[zi];
-            let w = (g.hi - g.lo) / g.n as f64;
-            if idx.is_empty() {
-                if !g.coarse {
-                    // A refined zone lost its load: back to the guard strips.
-                    grids[zi] = Grid {
-                        lo: ranges[zi].0,
-                        hi: ranges[zi].1,
-                        n: settings.coarse,
-                        coarse: true,
-                        shrinks: g.shrinks,
-                    };
-                    changed = true;
-                }
-                continue;
-            }
-            let (a, b) = (idx[0], *idx.last().unwrap());
-            let (ta, tb) = (strips[a].tau - 0.5 * w, strips[b].tau + 0.5 * w);
-            let patch = tb - ta;
-            // A patch that reaches the last strip of its grid grows only where a strip
-            // beyond it can exist.
-            let z = &zones[zi];
-            let at_lo = a == r.start && usable_points(z, bodies, strips[a].tau - w).is_some();
-            let at_hi = b == r.end - 1 && usable_points(z, bodies, strips[b].tau + w).is_some();
-            let margin = (0.2 * patch).max(0.5 * w);
-            let mut lo = ta - margin;
-            let mut hi = tb + margin;
-            if at_lo {
-                lo = g.lo - patch.max(2.0 * w);
-            }
-            if at_hi {
-                hi = g.hi + patch.max(2.0 * w);
-            }
-            let shrink = !g.coarse && !at_lo && !at_hi && patch < 0.45 * (g.hi - g.lo);
-            let refine = g.coarse || at_lo || at_hi || (shrink && g.shrinks < 2);
-            if std::env::var_os("OXGEAR_CONTACT_DEBUG").is_some() {
-                eprintln!(
-                    "{where_} round {round}: zone {} grid [{:.4e}, {:.4e}] n {} ({} strips) coarse {} loaded [{:.4e}, {:.4e}] at_lo {at_lo} at_hi {at_hi} -> refine {refine} new [{lo:.4e}, {hi:.4e}] phi {:.6e}",
-                    zones[zi].k, g.lo, g.hi, g.n, r.len(), g.coarse, ta, tb, sol.rigid[0]
-                );
-            }
-            if refine && hi > lo {
-                if hi - lo < settings.fine as f64 * fine_w_min {
-                    let c = 0.5 * (lo + hi);
-                    lo = c - 0.5 * settings.fine as f64 * fine_w_min;
-                    hi = c + 0.5 * settings.fine as f64 * fine_w_min;
-                }
-                grids[zi] = Grid {
-                    lo,
-                    hi,
-                    n: settings.fine,
-                    coarse: false,
-                    shrinks: g.shrinks + u32::from(shrink),
-                };
-                changed = true;
-            }
-        }
+        let changed = regrid(
+            &mut grids,
+            &span,
+            &strips,
+            loaded,
+            |zi, tau| usable_points(&zones[zi], bodies, tau).is_some(),
+            settings,
+            fine_w_min,
+        );
         if changed {
             continue;
         }
