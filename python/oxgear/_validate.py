@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import sys
 
 import numpy as np
 
@@ -22,7 +23,7 @@ def real(
 ) -> float:
     """A finite real number within [lo, hi] (open ends on request)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(f"{name} = {value!r}: must be a real number")
+        raise InputError(f"{name} = {_short(value)}: must be a real number")
     v = float(value)
     if not math.isfinite(v):
         raise InputError(f"{name} = {v}: must be finite")
@@ -34,19 +35,34 @@ def real(
 
 
 def positive(name: str, value) -> float:
-    """A finite real number > 0."""
-    return real(name, value, lo=0.0, lo_open=True)
+    """A finite real number > 0 whose reciprocal is finite too (a subnormal would make
+    every quantity divided by it overflow: a mass of 5e-324 kg, a step of 1e-320 s)."""
+    v = real(name, value, lo=0.0, lo_open=True)
+    if v < sys.float_info.min:
+        raise InputError(
+            f"{name} = {v!r}: must be >= {sys.float_info.min!r} (a subnormal number, whose "
+            "reciprocal overflows)"
+        )
+    return v
 
 
 def optional_positive(name: str, value) -> float | None:
     return None if value is None else positive(name, value)
 
 
+#: Largest integer any count or index of the API takes when the caller sets no
+#: tighter bound: it still fits the engine's 32-bit tooth and index types and NumPy's
+#: default integer, so a huge Python int is refused here, not as an OverflowError.
+MAX_INT = 2**31 - 1
+
+
 def integer(name: str, value, *, lo: int | None = None, hi: int | None = None) -> int:
-    """An integer (Python or NumPy; a float with an integral value is refused)."""
+    """An integer (Python or NumPy; a float with an integral value is refused) in
+    [lo, hi]; ``hi`` defaults to :data:`MAX_INT`."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise InputError(f"{name} = {value!r}: must be an integer")
+        raise InputError(f"{name} = {_short(value)}: must be an integer")
     v = int(value)
+    hi = MAX_INT if hi is None else hi
     if lo is not None and v < lo:
         raise InputError(f"{name} = {v}: must be >= {lo}")
     if hi is not None and v > hi:
@@ -55,8 +71,12 @@ def integer(name: str, value, *, lo: int | None = None, hi: int | None = None) -
 
 
 def choice(name: str, value, options: tuple[str, ...]) -> str:
-    if value not in options:
-        raise InputError(f"{name} = {value!r}: must be one of {', '.join(map(repr, options))}")
+    """One of ``options`` (compared as strings: an array or other unhashable value is
+    refused, not compared element-wise)."""
+    if not isinstance(value, str) or value not in options:
+        raise InputError(
+            f"{name} = {_short(value)}: must be one of {', '.join(map(repr, options))}"
+        )
     return value
 
 
@@ -75,3 +95,10 @@ def finite_array(name: str, value, *, ndim: int | None = None, dtype=float) -> n
             f"{bad[0]}"
         )
     return a
+
+
+def _short(value, limit: int = 80) -> str:
+    """repr of a value, cut to ``limit`` characters (an array or a long string passed
+    by mistake must not fill the message)."""
+    r = repr(value)
+    return r if len(r) <= limit else r[: limit - 3] + "..."

@@ -15,6 +15,7 @@ passes through the pitch point (see :meth:`GearPair.placement`).
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
@@ -151,7 +152,7 @@ class Gear:
         tip_round_radius: float = 0.0,
         tip_relief: TipRelief | tuple[float, float] | None = None,
     ):
-        teeth = v.integer("teeth", teeth, lo=1)
+        teeth = v.integer("teeth", teeth, lo=1, hi=100_000)
         module = v.positive("module", module)
         if not isinstance(internal, (bool, np.bool_)):
             raise InputError(f"internal = {internal!r}: must be True or False")
@@ -617,7 +618,11 @@ class PlanetarySet:
     def frequencies(self, carrier_speed: float) -> CharacteristicOrders:
         """The characteristic orders in Hz for a carrier speed in rad/s."""
         w = v.positive("carrier_speed", carrier_speed)
-        return self.orders().scaled(w / (2.0 * math.pi), "Hz")
+        orders = self.orders()
+        largest = max(orders.as_dict().values())
+        # The fastest line is the largest order times the carrier frequency.
+        v.real("carrier_speed", w, hi=0.1 * sys.float_info.max * 2.0 * math.pi / largest)
+        return orders.scaled(w / (2.0 * math.pi), "Hz")
 
     def placement(self, sun_rotation: float = 0.0) -> dict:
         """Poses in the carrier frame (planet 1 on +y) when the sun has turned by

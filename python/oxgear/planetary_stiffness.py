@@ -251,7 +251,7 @@ def _set_model(
     if not isinstance(ps, PlanetarySet):
         raise InputError(f"ps = {ps!r}: must be an oxgear.PlanetarySet")
     torque = v.positive("torque", torque)
-    n_pos = v.integer("positions", positions, lo=1)
+    n_pos = v.integer("positions", positions, lo=1, hi=10_000_000)
     cycles = v.positive("cycles", cycles)
     v.choice("subsystem", subsystem, SUBSYSTEMS)
     v.choice("accuracy", accuracy, ACCURACIES)

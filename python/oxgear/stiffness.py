@@ -68,6 +68,9 @@ class MeshStiffness(Result):
 
     ``meta`` holds the pair summary, the face width, the model description and any
     warnings; ``cracks`` the cracks with where they lie on the tooth.
+
+    ``contact_point`` is NaN for the (position, pair) cells where that tooth pair is
+    not in contact (there is no point to give); every other array is finite.
     """
 
     SCHEMA = {
@@ -82,7 +85,11 @@ class MeshStiffness(Result):
         "driven_tooth": (("pair",), "1", "driven tooth number of each pair"),
         "pair_stiffness": (("position", "pair"), "N/m", "stiffness of each tooth pair"),
         "contact_force": (("position", "pair"), "N", "normal contact force per tooth pair"),
-        "contact_point": (("position", "pair", "xy"), "m", "contact point, pair frame"),
+        "contact_point": (
+            ("position", "pair", "xy"),
+            "m",
+            "contact point, pair frame (NaN where the pair is not in contact)",
+        ),
         "max_pressure": (("position", "pair"), "Pa", "largest contact pressure per pair"),
         "contact_width": (("position", "pair"), "m", "width of the loaded contact patch"),
         "corner_contact": (("position", "pair"), "1", "1 where a tip corner is in contact"),

@@ -8,7 +8,7 @@ use crate::GeometryError;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum FeError {
     /// A parameter outside its valid range.
-    #[error("{param} = {value}: {valid}")]
+    #[error("{param} = {}: {valid}", crate::error::g6(*.value))]
     InvalidParameter {
         param: &'static str,
         value: f64,

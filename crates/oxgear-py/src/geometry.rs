@@ -52,7 +52,7 @@ impl PyGear {
             return Err(oxgear_err(
                 py,
                 "GeometryError",
-                format!("teeth = {teeth}: must be a positive integer"),
+                format!("teeth = {teeth}: must be an integer in [1, 100000]"),
             ));
         }
         let spec = GearSpec {

@@ -9,6 +9,7 @@ results.
 
 from __future__ import annotations
 
+import inspect
 import math
 import numbers
 from collections.abc import Callable
@@ -76,6 +77,22 @@ def _load_law(load, load_coef) -> tuple[str, float, tuple | None, object]:
         "(speeds, torques) table or (function, speeds) to tabulate a function of the output "
         "speed (evaluated once here: the simulation runs without Python)"
     )
+
+
+#: Constructor keywords that from_set fills from the set and its curves itself.
+_SET_BY_FROM_SET = frozenset(
+    {
+        "self",
+        "teeth",
+        "planet_angles_deg",
+        "sun_curves",
+        "ring_curves",
+        "ring_sun_phase",
+        "input_torque",
+        "load_coef",
+        "meta",
+    }
+)
 
 
 class PlanetaryModel:
@@ -305,6 +322,13 @@ class PlanetaryModel:
         if not isinstance(ps, PlanetarySet):
             raise InputError(f"ps = {ps!r}: must be an oxgear.PlanetarySet")
         props = default_properties(ps, carrier_arm)
+        settable = set(inspect.signature(cls.__init__).parameters) - _SET_BY_FROM_SET
+        unknown = sorted(set(overrides) - settable - set(props))
+        if unknown:
+            raise InputError(
+                f"{', '.join(unknown)}: not a parameter of PlanetaryModel.from_set; the "
+                f"constructor keywords it passes on are {sorted(settable)}"
+            )
         for key, default in props.items():
             if key in overrides:
                 given = overrides.pop(key)

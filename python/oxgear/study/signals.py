@@ -102,7 +102,7 @@ class RigOptions:
         v.real("speed_fluctuation", self.speed_fluctuation, lo=0.0, hi=0.5, hi_open=True)
         v.positive("speed_fluctuation_hz", self.speed_fluctuation_hz)
         v.integer("tacho_pulses_per_rev", self.tacho_pulses_per_rev, lo=1)
-        v.integer("seed", self.seed, lo=0)
+        v.integer("seed", self.seed, lo=0, hi=2**64 - 1)
 
     @classmethod
     def from_config(cls, sensors: dict) -> RigOptions:

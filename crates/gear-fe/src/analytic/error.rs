@@ -8,7 +8,7 @@ use crate::error::GeometryError;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum StiffnessError {
     /// A parameter outside its valid range (non-positive modulus, NaN angle, ...).
-    #[error("{param} = {value}: {valid}")]
+    #[error("{param} = {}: {valid}", crate::error::g6(*.value))]
     InvalidParameter {
         param: &'static str,
         value: f64,
@@ -21,6 +21,9 @@ pub enum StiffnessError {
     /// internal pair for a fit made for external gears, ...).
     #[error("outside the method's validity: {0}")]
     Unsupported(String),
+    /// A request refused up front: its memory estimate exceeds the limit.
+    #[error("{0}")]
+    Resource(String),
     /// The geometry the method needs could not be built.
     #[error(transparent)]
     Geometry(#[from] GeometryError),

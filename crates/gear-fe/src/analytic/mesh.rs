@@ -23,6 +23,7 @@
 
 use super::error::{positive, Result, StiffnessError};
 use super::tooth::{Crack, Material, ToothCompliance, ToothModel};
+use crate::geometry::pair::MAX_MESH_CYCLES;
 use crate::geometry::GearPair;
 
 /// The analytical model of a pair: both teeth, healthy and (if any) cracked.
@@ -137,22 +138,7 @@ impl AnalyticMesh {
 
     /// The curve at the given driver rotations (rad from the pitch point).
     pub fn curve(&self, angles: &[f64]) -> Result<MeshCurve> {
-        if angles.is_empty() {
-            return Err(StiffnessError::InvalidParameter {
-                param: "positions",
-                value: 0.0,
-                valid: "must be >= 1".into(),
-            });
-        }
-        for &a in angles {
-            if !a.is_finite() {
-                return Err(StiffnessError::InvalidParameter {
-                    param: "angle",
-                    value: a,
-                    valid: "must be finite".into(),
-                });
-            }
-        }
+        self.pair.check_rotations("angle", angles)?;
         let ranges: Vec<(i64, i64)> = angles
             .iter()
             .map(|&a| self.pair.tooth_pairs_in_contact(a))
@@ -162,6 +148,7 @@ impl AnalyticMesh {
         let pair_index: Vec<i64> = (k_min..=k_max).collect();
         let ncol = pair_index.len();
         let npos = angles.len();
+        check_tables("the analytic stiffness curve", npos, ncol)?;
         let rb1 = self.pair.driver.base_radius;
         let pb = self.pair.base_pitch();
         let mut out = MeshCurve {
@@ -223,8 +210,44 @@ pub fn mesh_angles(pair: &GearPair, positions: usize, cycles: f64) -> Result<Vec
         });
     }
     positive("cycles", cycles)?;
+    if cycles > MAX_MESH_CYCLES {
+        return Err(StiffnessError::InvalidParameter {
+            param: "cycles",
+            value: cycles,
+            valid: format!(
+                "must be <= {} (beyond it the contact coordinate is lost to round-off)",
+                crate::error::g6(MAX_MESH_CYCLES)
+            ),
+        });
+    }
     let span = cycles * pair.mesh_cycle();
     Ok((0..positions)
         .map(|i| span * i as f64 / positions as f64)
         .collect())
+}
+
+/// Bytes per (position, tooth pair) cell of a stiffness curve with the copies made on
+/// the way to Python: four f64 tables, the contact points (two f64) and the contact
+/// forces computed from the load shares.
+const CURVE_BYTES_PER_CELL: usize = 8 * 8;
+
+/// Refuses a curve whose (position, tooth pair) tables would not fit in memory: the
+/// pairs grow with the number of mesh cycles, so a long window at many positions asks
+/// for positions × cycles cells before any stiffness is computed.
+pub fn check_tables(what: &str, positions: usize, pairs: usize) -> Result<()> {
+    use crate::solve::memory::{human, memory_limit};
+    let bytes = positions
+        .saturating_mul(pairs)
+        .saturating_mul(CURVE_BYTES_PER_CELL);
+    let limit = memory_limit().map_err(|e| StiffnessError::Resource(e.to_string()))?;
+    if bytes > limit {
+        return Err(StiffnessError::Resource(format!(
+            "{what} ({positions} positions x {pairs} tooth pairs) needs about {}, more than \
+             the memory limit of {} (OXGEAR_MAX_MEMORY, default 3/4 of the physical memory): \
+             use fewer positions or fewer cycles",
+            human(bytes),
+            human(limit)
+        )));
+    }
+    Ok(())
 }

@@ -223,10 +223,11 @@ impl Gear {
         if h > r * sa * sa {
             let x_min = hf - rho_c * (1.0 - sa) - 0.5 * z * sa * sa;
             return Err(GeometryError::Undercut(format!(
-                "teeth = {} with profile_shift_coef = {x} is undercut by the rack cutter \
+                "teeth = {} with profile_shift_coef = {} is undercut by the rack cutter \
                  (straight flank reaches {:.4e} m below the pitch line, interference point at {:.4e} m); \
                  use profile_shift_coef >= {x_min:.4} or more teeth",
                 spec.teeth,
+                crate::error::g6(x),
                 h,
                 r * sa * sa
             )));

@@ -346,6 +346,11 @@ impl GearPair {
         self.driver.angular_pitch()
     }
 
+    /// Checks the driver rotations of a stiffness curve (see [`check_rotations`]).
+    pub fn check_rotations(&self, param: &'static str, angles: &[f64]) -> Result<()> {
+        check_rotations(param, angles, self.mesh_cycle())
+    }
+
     pub fn base_pitch(&self) -> f64 {
         self.driver.base_pitch()
     }
@@ -515,4 +520,37 @@ pub fn operating_pressure_angle(rb_sum: f64, a: f64) -> f64 {
 /// inv(alpha') = inv(alpha) + 2 tan(alpha) (x1 + x2) / (z1 + z2).
 pub fn zero_backlash_inv(alpha: f64, x_sum: f64, z_sum: f64) -> f64 {
     inv(alpha) + 2.0 * alpha.tan() * x_sum / z_sum
+}
+
+/// Largest rotation a stiffness curve may span, in mesh cycles from the pitch-point
+/// position. The contact coordinate of tooth pair k is r_b·θ − k·p_b: at 10⁶ cycles the
+/// round-off of that difference is about 10⁻¹⁰ of a base pitch, beyond it the contact
+/// point (and the tooth-pair tables, one column per cycle) would be meaningless.
+pub const MAX_MESH_CYCLES: f64 = 1e6;
+
+/// Checks the rotations (rad) of a stiffness curve: at least one, every one finite
+/// and within [`MAX_MESH_CYCLES`] mesh cycles (of `mesh_cycle` rad) of the pitch point.
+pub fn check_rotations(param: &'static str, angles: &[f64], mesh_cycle: f64) -> Result<()> {
+    if angles.is_empty() {
+        return Err(GeometryError::InvalidParameter {
+            param: "positions",
+            value: 0.0,
+            valid: "must be >= 1".into(),
+        });
+    }
+    let limit = MAX_MESH_CYCLES * mesh_cycle;
+    match angles.iter().find(|a| !(a.is_finite() && a.abs() <= limit)) {
+        None => Ok(()),
+        Some(&a) => Err(GeometryError::InvalidParameter {
+            param,
+            value: a,
+            valid: format!(
+                "rotations (rad) must be finite and within {} mesh cycles ({} rad) of the \
+                 pitch point, i.e. cycles <= {}",
+                crate::error::g6(MAX_MESH_CYCLES),
+                crate::error::g6(limit),
+                crate::error::g6(MAX_MESH_CYCLES)
+            ),
+        }),
+    }
 }

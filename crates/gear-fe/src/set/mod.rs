@@ -198,9 +198,11 @@ impl SetModel {
         if spec.positions.is_empty() {
             return Err(bad("positions", 0.0, "must be >= 1"));
         }
-        if let Some(a) = spec.positions.iter().find(|a| !a.is_finite()) {
-            return Err(bad("positions", *a, "carrier angles must be finite"));
-        }
+        crate::geometry::pair::check_rotations(
+            "positions",
+            &spec.positions,
+            std::f64::consts::TAU / f64::from(set.ring.teeth()),
+        )?;
         if spec.planets.is_empty() {
             return Err(bad("planets", 0.0, "at least one planet must take part"));
         }

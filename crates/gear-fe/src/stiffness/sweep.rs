@@ -157,6 +157,12 @@ fn pairs_for(pair: &GearPair, angles: &[f64], margin: f64) -> Vec<i64> {
     (lo..=hi).collect()
 }
 
+/// Refuses a curve whose (position, tooth pair) tables would not fit in memory.
+fn check_tables(positions: usize, pairs: usize) -> FeResult<()> {
+    crate::analytic::mesh::check_tables("the FE stiffness curve", positions, pairs)
+        .map_err(|e| FeError::Resource(e.to_string()))
+}
+
 /// Margin (in base pitches) of the theoretical path within which extended contact
 /// under load is looked for. Contact beyond it is detected and refused (see
 /// [`PairModel::position`]).
@@ -185,21 +191,9 @@ impl PairModel {
     /// parallel.
     pub fn new(pair: &GearPair, spec: &PairSpec) -> FeResult<Self> {
         let t0 = Instant::now();
-        if spec.angles.is_empty() {
-            return Err(FeError::InvalidParameter {
-                param: "positions",
-                value: 0.0,
-                valid: "must be >= 1".into(),
-            });
-        }
-        if let Some(a) = spec.angles.iter().find(|a| !a.is_finite()) {
-            return Err(FeError::InvalidParameter {
-                param: "angle",
-                value: *a,
-                valid: "must be finite".into(),
-            });
-        }
+        pair.check_rotations("angles", &spec.angles)?;
         let pairs = pairs_for(pair, &spec.angles, EXTENDED_MARGIN * pair.base_pitch());
+        check_tables(spec.angles.len(), pairs.len())?;
         let gears = [&pair.driver, &pair.driven];
         let flanks = [flank_at_pitch_point(pair, 0), flank_at_pitch_point(pair, 1)];
         if flanks[0] != Flank::Left {
@@ -292,6 +286,14 @@ impl PairModel {
         })
     }
 
+    /// The modelled tooth pairs as "k = lo..=hi" (they are a range).
+    fn pair_range(&self) -> String {
+        match (self.pairs.first(), self.pairs.last()) {
+            (Some(lo), Some(hi)) => format!("k = {lo}..={hi}"),
+            _ => "none".into(),
+        }
+    }
+
     pub fn stats(&self) -> [BodyStats; 2] {
         [self.driver.stats, self.driven.stats]
     }
@@ -326,7 +328,7 @@ impl PairModel {
                 tooth: 0,
                 surface: usize::MAX,
             }; 2];
-            let mut modelled = self.pairs.contains(&k);
+            let mut modelled = self.pairs.binary_search(&k).is_ok();
             for g in 0..2 {
                 let t = pair.frame_tooth(g, k);
                 let surface = bodies[g].surface_of(t);
@@ -393,11 +395,11 @@ impl PairModel {
         for z in &outside {
             if z.gap - z.lever * r.rotation < 0.05 * approach {
                 return Err(FeError::Contact(format!(
-                    "{where_}: tooth pair {} (outside the modelled teeth {:?}) comes within \
+                    "{where_}: tooth pair {} (outside the modelled pairs {}) comes within \
                      {:.2e} m of contact under this load; build the model with positions \
                      covering that pair",
                     z.k,
-                    self.pairs,
+                    self.pair_range(),
                     z.gap - z.lever * r.rotation
                 )));
             }
@@ -431,6 +433,7 @@ impl PairModel {
     ) -> FeResult<FeMeshCurve> {
         let t0 = Instant::now();
         self.check_pair(pair)?;
+        pair.check_rotations("angles", angles)?;
         if !(torque.is_finite() && torque > 0.0) {
             return Err(FeError::InvalidParameter {
                 param: "torque",
@@ -439,14 +442,16 @@ impl PairModel {
             });
         }
         let needed = pairs_for(pair, angles, 0.0);
-        if let Some(k) = needed.iter().find(|k| !self.pairs.contains(k)) {
+        check_tables(angles.len(), needed.len())?;
+        // `pairs` is sorted (a range of k).
+        if let Some(k) = needed.iter().find(|k| self.pairs.binary_search(k).is_err()) {
             return Err(FeError::InvalidParameter {
                 param: "angle",
                 value: angles.iter().copied().fold(f64::NAN, f64::max),
                 valid: format!(
-                    "needs tooth pair {k}, which the model was not built for (pairs {:?}): build \
+                    "needs tooth pair {k}, which the model was not built for (pairs {}): build \
                      it with these angles",
-                    self.pairs
+                    self.pair_range()
                 ),
             });
         }
