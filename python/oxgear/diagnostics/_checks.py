@@ -8,14 +8,23 @@ memory estimate, an :class:`oxgear.errors.ResourceError`.
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
+from scipy.signal import get_window
 
 from .. import _validate as v
 from ..errors import InputError, ResourceError
 
 #: Default ceiling for the memory a time-frequency request may use (bytes).
 DEFAULT_MAX_MEMORY = 1 << 30
+#: The largest count numpy can index or allocate: a Python int above it raises
+#: OverflowError inside numpy, so counts are refused above it at the boundary.
+INDEX_MAX = int(np.iinfo(np.intp).max)
+#: Largest sample time t0 may shift by, in sample periods: beyond it the instants
+#: t0 + i / fs are not resolved to 1e-3 of a sample by a float64.
+T0_MAX_SAMPLES = 1e-3 / np.finfo(float).eps
+_MEMORY_ADVICE = "use a larger hop, fewer frequencies or a shorter record"
 
 
 class TachoWaveformError(InputError):
@@ -64,14 +73,124 @@ def positive_orders(name: str, orders, nyquist: float, resolution: float) -> np.
     return o
 
 
-def memory(what: str, estimate_bytes: float, limit_bytes) -> None:
+def memory(what: str, estimate_bytes: float, limit_bytes, advice: str = _MEMORY_ADVICE) -> None:
     """Refuses up front a request whose memory estimate exceeds the limit."""
     limit = v.positive("max_memory", limit_bytes)
-    if estimate_bytes > limit:
+    if not estimate_bytes <= limit:  # also refuses an estimate that overflowed to inf
         raise ResourceError(
             f"{what} needs about {_human(estimate_bytes)}, more than max_memory = "
-            f"{_human(limit)}: use a larger hop, fewer frequencies or a shorter record"
+            f"{_human(limit)}: {advice}"
         )
+
+
+def describe(value) -> str:
+    """A short description of a value for a message (an array by its shape, not its
+    elements; a long repr cut)."""
+    if isinstance(value, np.ndarray):
+        return f"an array of shape {value.shape}"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def choice(name: str, value, options: tuple[str, ...]) -> str:
+    """One of ``options``; anything but a string (an array, None) is refused before
+    the comparison, which numpy would otherwise turn into an ambiguous truth value."""
+    if not isinstance(value, str):
+        raise InputError(
+            f"{name} = {describe(value)}: must be one of {', '.join(map(repr, options))}"
+        )
+    return v.choice(name, value, options)
+
+
+def flag(name: str, value) -> bool:
+    """A bool (NumPy's too, or the integers 0 and 1)."""
+    if isinstance(value, bool | np.bool_):
+        return bool(value)
+    if isinstance(value, numbers.Integral) and int(value) in (0, 1):
+        return bool(value)
+    raise InputError(f"{name} = {describe(value)}: must be True or False")
+
+
+def count(name: str, value, *, lo: int, hi: int | None = None) -> int:
+    """An integer in [lo, hi], never above :data:`INDEX_MAX`."""
+    return v.integer(name, value, lo=lo, hi=INDEX_MAX if hi is None else min(hi, INDEX_MAX))
+
+
+def sampling_rate(name: str, value, n_samples: int) -> float:
+    """A positive rate whose period and record duration are finite floats (a
+    subnormal rate would turn every instant into inf)."""
+    fs = v.positive(name, value)
+    if not math.isfinite(max(n_samples, 1) / fs):
+        raise InputError(
+            f"{name} = {fs:.6g}: too small, the duration of {n_samples} samples "
+            f"(n / {name}) exceeds the float range; must be >= {n_samples / 1.7e308:.6g}"
+        )
+    return fs
+
+
+def time_origin(t0, fs: float) -> float:
+    """The time of the first sample, close enough to 0 that the sample instants
+    t0 + i / fs stay distinct (resolved to 1e-3 of a sample)."""
+    t = v.real("t0", t0)
+    if abs(t) * fs > T0_MAX_SAMPLES:
+        raise InputError(
+            f"t0 = {t:.6g}: too far from 0 for fs = {fs:.6g} Hz: the sample instants "
+            f"t0 + i / fs lose their resolution; |t0| must be <= "
+            f"{T0_MAX_SAMPLES / fs:.6g} s (subtract a common offset)"
+        )
+    return t
+
+
+def window(name: str, spec, n: int, *, fftbins: bool = True) -> np.ndarray:
+    """``scipy.signal.get_window(spec, n)``, its refusals and non-finite or zero-sum
+    windows (a NaN parameter) raised as an InputError naming the parameter."""
+    if not isinstance(spec, str | tuple) and not (
+        isinstance(spec, numbers.Real) and not isinstance(spec, bool)
+    ):
+        raise InputError(
+            f"{name} = {describe(spec)}: must be a scipy.signal.get_window name, a "
+            f"(name, parameter...) tuple or a Kaiser beta"
+        )
+    try:
+        with np.errstate(all="ignore"):  # a NaN window is refused just below
+            w = get_window(spec, n, fftbins=fftbins)
+    except (ValueError, TypeError, OverflowError) as e:
+        raise InputError(
+            f"{name} = {describe(spec)}: refused by scipy.signal.get_window ({e})"
+        ) from None
+    if not (np.all(np.isfinite(w)) and w.sum() > 0):
+        raise InputError(
+            f"{name} = {describe(spec)}: gives a window of {n} samples that is not finite "
+            f"with a positive sum (check its parameter)"
+        )
+    return w
+
+
+def unit(a: np.ndarray) -> tuple[np.ndarray, int]:
+    """``(u, e)`` with ``a = u·2**e`` and max|u| in [0.5, 1) (e = 0 for zeros).
+
+    Scaling by a power of two is exact, so statistics computed on ``u`` are those of
+    ``a`` bit for bit, without the overflow of squares (|a| > 1e154) or higher powers,
+    and without the underflow of tiny signals."""
+    peak = float(np.max(np.abs(a))) if a.size else 0.0
+    if peak == 0.0:
+        return a, 0
+    e = math.frexp(peak)[1]
+    return np.ldexp(a, -e), e
+
+
+def rescale(name: str, what: str, value, e: int):
+    """``value·2**e``, or an InputError naming ``name`` when the true result is
+    beyond the float range (rather than returning inf)."""
+    with np.errstate(over="ignore"):
+        out = np.ldexp(value, e)
+    if not np.all(np.isfinite(out)):
+        top = np.finfo(np.result_type(out)).max
+        raise InputError(
+            f"{name}: its {what} exceeds the range of the result's floats ({top:.6g}): "
+            f"rescale {name}"
+        )
+    return float(out) if np.ndim(out) == 0 else out
 
 
 def _human(n: float) -> str:
@@ -82,7 +201,9 @@ def _human(n: float) -> str:
     return f"{n:.3g} TiB"  # unreachable, keeps type checkers quiet
 
 
-def pulse_times(tp, *, x_size: int, fs: float, t0: float) -> np.ndarray:
+def pulse_times(
+    tp, *, x_size: int, fs: float, t0: float, max_memory=DEFAULT_MAX_MEMORY
+) -> np.ndarray:
     """Tachometer pulse times: strictly increasing, finite, 1-D; a scalar is a period.
 
     A tachometer waveform passed by mistake is recognised (as many values as the
@@ -92,7 +213,14 @@ def pulse_times(tp, *, x_size: int, fs: float, t0: float) -> np.ndarray:
     if a.ndim == 0:
         period = v.positive("pulse_times (a period)", float(a))
         duration = (x_size - 1) / fs
-        return t0 + period * np.arange(math.floor(duration / period * (1 + 1e-12)) + 1)
+        n_pulses = duration / period * (1 + 1e-12) + 1  # inf for a subnormal period
+        memory(
+            f"pulse_times = {period:.6g} s (a period: {n_pulses:.6g} pulses)",
+            n_pulses * 4 * 8,
+            max_memory,
+            "a longer period (is pulse_times a period in seconds?)",
+        )
+        return t0 + period * np.arange(math.floor(n_pulses))
     if a.ndim != 1:
         raise InputError(f"pulse_times: must be 1-D, got shape {a.shape}")
     if a.size < 2:

@@ -23,6 +23,13 @@ def record(name: str, x, revolutions) -> tuple[np.ndarray, int]:
     """An angle-domain record and its (integer) number of revolutions."""
     a = c.signal(name, x, min_length=4)
     r = v.integer("revolutions", revolutions, lo=1)
+    if r > a.size:
+        # Fewer samples than revolutions resolves no order at all (and a huge count
+        # would overflow numpy's integers).
+        raise InputError(
+            f"revolutions = {r}: must be <= {a.size}, the samples of {name} (at least one "
+            f"sample per revolution)"
+        )
     return a, r
 
 
@@ -30,12 +37,14 @@ def nyquist_order(n: int, revolutions: int) -> float:
     return (n // 2) / revolutions
 
 
-def harmonic_orders(order: float, num_harmonics: int | None, nyquist: float) -> np.ndarray:
+def harmonic_orders(
+    order: float, num_harmonics: int | None, nyquist: float, name: str = "num_harmonics"
+) -> np.ndarray:
     """order·(1..num_harmonics); all harmonics up to Nyquist when None."""
     top = int(np.floor(nyquist / order * (1 + 1e-12))) if num_harmonics is None else num_harmonics
     if num_harmonics is not None and num_harmonics * order > nyquist * (1 + 1e-12):
         raise InputError(
-            f"num_harmonics = {num_harmonics}: harmonic {num_harmonics} of order {order:g} "
+            f"{name} = {num_harmonics}: harmonic {num_harmonics} of order {order:g} "
             f"is above the Nyquist order {nyquist:g} (pass None for all harmonics below it)"
         )
     return order * np.arange(1, top + 1)
@@ -59,10 +68,16 @@ def bins_of(orders: np.ndarray, n: int, revolutions: int, bandwidth_orders: floa
             )
         return np.unique(k.astype(np.intp))
     half = 0.5 * bandwidth_orders * revolutions
-    lo = np.ceil(pos - half - ON_BIN).astype(np.intp)
-    hi = np.floor(pos + half + ON_BIN).astype(np.intp)
-    idx = np.concatenate([np.arange(a, b + 1) for a, b in zip(lo, hi, strict=True)])
-    return np.unique(idx[(idx >= 0) & (idx < n_bins)])
+    # Each band clipped to the bins that exist before it is converted to integers (a
+    # huge bandwidth would overflow them), then marked on a coverage count: memory in
+    # the number of bins, however wide or many the bands.
+    lo = np.clip(np.ceil(pos - half - ON_BIN), 0, n_bins).astype(np.intp)
+    hi = np.clip(np.floor(pos + half + ON_BIN), -1, n_bins - 1).astype(np.intp)
+    keep = lo <= hi
+    edges = np.zeros(n_bins + 1, np.intp)
+    np.add.at(edges, lo[keep], 1)
+    np.add.at(edges, hi[keep] + 1, -1)
+    return np.flatnonzero(np.cumsum(edges[:-1]) > 0)
 
 
 def bandwidth(value) -> float | None:

@@ -23,6 +23,7 @@ from scipy.signal import detrend as _detrend
 
 from .. import _validate as v
 from ..errors import InputError
+from . import _checks as c
 from . import _orderbins as ob
 
 DETRENDS = ("carrier", "linear")
@@ -30,28 +31,38 @@ DETRENDS = ("carrier", "linear")
 
 def analytic_band(ta, center_order, bandwidth_orders, revolutions: int = 1) -> np.ndarray:
     """Analytic signal of the record band-passed about ``center_order``."""
+    z, e = _scaled_band(ta, center_order, bandwidth_orders, revolutions)
+    return c.rescale("ta", "analytic signal", z.real, e) + 1j * c.rescale(
+        "ta", "analytic signal", z.imag, e
+    )
+
+
+def _scaled_band(ta, center_order, bandwidth_orders, revolutions) -> tuple[np.ndarray, int]:
+    """``(z, e)``: the analytic band of the record scaled (exactly, by a power of two)
+    to a peak of 1, so that its FFT cannot overflow; the band of ``ta`` is z·2**e."""
     x, r = ob.record("ta", ta, revolutions)
-    c = v.positive("center_order", center_order)
+    centre = v.positive("center_order", center_order)
     bw = v.positive("bandwidth_orders", bandwidth_orders)
     nyq = ob.nyquist_order(x.size, r)
-    lo, hi = c - bw / 2, c + bw / 2
+    lo, hi = centre - bw / 2, centre + bw / 2
     if lo <= 0:
         raise InputError(
-            f"bandwidth_orders = {bw}: the band [{lo:g}, {hi:g}] about center_order = {c} "
-            f"must stay above order 0"
+            f"bandwidth_orders = {bw:.6g}: the band [{lo:g}, {hi:g}] about center_order = "
+            f"{centre:.6g} must stay above order 0"
         )
     if hi >= nyq:
         raise InputError(
-            f"center_order = {c}, bandwidth_orders = {bw}: the band reaches order {hi:g}, "
-            f"at or above the Nyquist order {nyq:g} of the record"
+            f"center_order = {centre:.6g}, bandwidth_orders = {bw:.6g}: the band reaches "
+            f"order {hi:g}, at or above the Nyquist order {nyq:g} of the record"
         )
     # The band lies strictly inside (0, Nyquist): its bins are one-sided, read from
     # the real FFT and doubled.
     k_lo = int(np.ceil((lo - ob.ON_BIN) * r))
     k_hi = int(np.floor((hi + ob.ON_BIN) * r))
+    u, e = c.unit(x)
     z_spec = np.zeros(x.size, complex)
-    z_spec[k_lo : k_hi + 1] = 2.0 * sfft.rfft(x)[k_lo : k_hi + 1]
-    return sfft.ifft(z_spec, overwrite_x=True)
+    z_spec[k_lo : k_hi + 1] = 2.0 * sfft.rfft(u)[k_lo : k_hi + 1]
+    return sfft.ifft(z_spec, overwrite_x=True), e
 
 
 def envelope(ta, center_order, bandwidth_orders, *, revolutions: int = 1) -> np.ndarray:
@@ -67,7 +78,8 @@ def envelope(ta, center_order, bandwidth_orders, *, revolutions: int = 1) -> np.
     >>> bool(np.allclose(e, 1 + 0.5 * np.cos(3 * th)))
     True
     """
-    return np.abs(analytic_band(ta, center_order, bandwidth_orders, revolutions))
+    z, e = _scaled_band(ta, center_order, bandwidth_orders, revolutions)
+    return c.rescale("ta", "envelope", np.abs(z), e)
 
 
 def demodulate(
@@ -108,8 +120,9 @@ def demodulate(
     >>> bool(np.allclose(pm, 0.3 * np.sin(2 * th), atol=1e-6))
     True
     """
-    detrend = v.choice("detrend", detrend, DETRENDS)
-    z = analytic_band(ta, center_order, bandwidth_orders, revolutions)
+    detrend = c.choice("detrend", detrend, DETRENDS)
+    # The phase does not depend on the record's scale: the scaled band gives it.
+    z, e = _scaled_band(ta, center_order, bandwidth_orders, revolutions)
     # The unwrapped phase as the running sum of sample-to-sample increments: exact
     # because the band lies below Nyquist (every increment is within ±π), and about
     # three times faster than np.unwrap.
@@ -117,9 +130,9 @@ def demodulate(
     step[0] = np.angle(z[0])
     step[1:] = np.angle(z[1:] * np.conj(z[:-1]))
     if detrend == "carrier":
-        step[1:] -= 2 * np.pi * float(center_order) * revolutions / z.size
+        step[1:] -= 2 * np.pi * float(center_order) * int(revolutions) / z.size
         pm = np.cumsum(step)
         pm -= pm.mean()
     else:
         pm = _detrend(np.cumsum(step), type="linear")
-    return np.abs(z), pm
+    return c.rescale("ta", "amplitude modulation", np.abs(z), e), pm

@@ -43,16 +43,24 @@ def _removal_bins(
     """(bins of the regular signal, bins of the sidebands of the difference signal)."""
     nyq = ob.nyquist_order(n, revolutions)
     listed = c.positive_orders("orders", orders, nyq, 1 / revolutions)
-    nh = None if num_harmonics is None else v.integer("num_harmonics", num_harmonics, lo=1)
+    nh = None if num_harmonics is None else c.count("num_harmonics", num_harmonics, lo=1)
     if shaft_harmonics is None:
         shaft_harmonics = 1 if nh is None else nh
-    sh = v.integer("shaft_harmonics", shaft_harmonics, lo=0)
+    sh = c.count("shaft_harmonics", shaft_harmonics, lo=0)
     bw = ob.bandwidth(bandwidth_orders)
     mesh = np.concatenate([ob.harmonic_orders(o, nh, nyq) for o in listed])
-    shaft = ob.harmonic_orders(1.0, sh, nyq) if sh else np.empty(0)
+    shaft = ob.harmonic_orders(1.0, sh, nyq, "shaft_harmonics") if sh else np.empty(0)
     regular = ob.bins_of(np.concatenate([mesh, shaft]), n, revolutions, bw)
     sidebands = np.empty(0, np.intp)
     if num_sidebands:
+        # Every harmonic gets 2·num_sidebands candidate orders: refused up front when
+        # they would not fit (bins_of then keeps the distinct bins, at most n_bins).
+        c.memory(
+            f"num_sidebands = {num_sidebands} about {mesh.size} harmonic(s)",
+            mesh.size * 2 * num_sidebands * 8 * 4,
+            c.DEFAULT_MAX_MEMORY,
+            "fewer sidebands or harmonics",
+        )
         j = sideband_spacing * np.arange(1, num_sidebands + 1)
         sb = (mesh[:, None] + np.concatenate([-j, j])[None, :]).ravel()
         sidebands = ob.bins_of(sb[sb > 0], n, revolutions, bw)
@@ -172,7 +180,8 @@ def tsa_difference(
     True
     """
     x, r = ob.record("ta", ta, revolutions)
-    ns = v.integer("num_sidebands", num_sidebands, lo=0)
+    # More sidebands than the record has bins cannot all be distinct orders.
+    ns = c.count("num_sidebands", num_sidebands, lo=0, hi=x.size // 2 + 1)
     spacing = v.positive("sideband_spacing", sideband_spacing)
     reg, sb = _removal_bins(
         x.size, r, orders, num_harmonics, shaft_harmonics, ns, spacing, bandwidth_orders

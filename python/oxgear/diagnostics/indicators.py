@@ -22,25 +22,44 @@ def _sig(x, name="x") -> np.ndarray:
     return c.signal(name, x)
 
 
+def _deviation(a: np.ndarray) -> tuple[np.ndarray, int]:
+    """``(u, e)``: the deviation from the mean ``a − ā = u·2**e``, max|u| in [0.5, 1).
+
+    The signal is scaled to max 1 before its mean is removed (so neither the mean nor
+    the deviation can overflow), then the deviation is scaled again (so its squares
+    and higher powers neither overflow nor underflow). Both scalings are by powers of
+    two: exact."""
+    y, e1 = c.unit(a)
+    d, e2 = c.unit(y - y.mean())
+    return d, e1 + e2
+
+
 def _normalised_moment(x, k: int, name="x") -> float:
-    """m_k / m_2^(k/2) = N^(k/2 − 1) Σ(x − x̄)^k / [Σ(x − x̄)²]^(k/2)."""
-    d = _sig(x, name)
-    d = d - d.mean()
+    """m_k / m_2^(k/2) = N^(k/2 − 1) Σ(x − x̄)^k / [Σ(x − x̄)²]^(k/2).
+
+    Scale invariant, so computed on the deviation scaled to max 1 (exact)."""
+    d, _ = _deviation(_sig(x, name))
     m2 = np.mean(d * d)
     if m2 == 0:
         raise InputError(f"{name}: is constant, its normalised moments are undefined")
     return float(np.mean(d**k) / m2 ** (k / 2))
 
 
+def _spread(a: np.ndarray, ddof: int, name: str) -> float:
+    """Standard deviation √(Σ(a − ā)² / (N − ddof)), computed scaled (no overflow)."""
+    d, e = _deviation(a)
+    return c.rescale(name, "standard deviation", np.sqrt(np.sum(d * d) / (a.size - ddof)), e)
+
+
 def rms(x) -> float:
     """√(mean x²), the mean included."""
-    a = _sig(x)
-    return float(np.sqrt(np.mean(a * a)))
+    u, e = c.unit(_sig(x))
+    return c.rescale("x", "RMS", np.sqrt(np.mean(u * u)), e)
 
 
 def std(x) -> float:
     """Standard deviation with N − 1 (MATLAB ``std``)."""
-    return float(np.std(_sig(x), ddof=1))
+    return _spread(_sig(x), 1, "x")
 
 
 def skewness(x) -> float:
@@ -56,9 +75,9 @@ def kurtosis(x) -> float:
 def crest_factor(x, *, remove_mean: bool = False) -> float:
     """max|x| / RMS(x) (MATLAB ``peak2rms``); with ``remove_mean``, of x − x̄ (what
     the thesis's Tables 4.4 and 7.1 report for signals with a large mean)."""
-    a = _sig(x)
-    if remove_mean:
-        a = a - a.mean()
+    remove_mean = c.flag("remove_mean", remove_mean)
+    # Scale invariant: computed on the signal (or its deviation) scaled to max 1.
+    a = _deviation(_sig(x))[0] if remove_mean else c.unit(_sig(x))[0]
     r = np.sqrt(np.mean(a * a))
     if r == 0:
         raise InputError("x: is zero, its crest factor is undefined")
@@ -84,9 +103,11 @@ def fm0(ta, mesh_order: float, *, revolutions: int = 1, num_harmonics: int | Non
     """FM0 (Stewart 1977): peak-to-peak of the TSA over the sum of the peak amplitudes
     of the mesh order and its harmonics (all below Nyquist when None)."""
     x, r = ob.record("ta", ta, revolutions)
+    x = c.unit(x)[0]  # FM0 is scale invariant: a peak of 1 keeps the FFT finite
     nyq = ob.nyquist_order(x.size, r)
     mesh = c.positive_orders("mesh_order", mesh_order, nyq, 1 / r)[0]
-    k = ob.bins_of(ob.harmonic_orders(mesh, num_harmonics, nyq), x.size, r, None)
+    nh = None if num_harmonics is None else c.count("num_harmonics", num_harmonics, lo=1)
+    k = ob.bins_of(ob.harmonic_orders(mesh, nh, nyq), x.size, r, None)
     total = float(amplitude_spectrum(x)[k].sum())
     if total == 0:
         raise InputError(f"ta: has no content at mesh order {mesh:g} and its harmonics")
@@ -95,23 +116,33 @@ def fm0(ta, mesh_order: float, *, revolutions: int = 1, num_harmonics: int | Non
 
 def energy_ratio(difference, regular) -> float:
     """ER: RMS(d) / RMS(y), RMS about the mean (the regular signal has none)."""
-    d, y = _sig(difference, "difference"), _sig(regular, "regular")
+    d, ed = _deviation(_sig(difference, "difference"))
+    y, ey = _deviation(_sig(regular, "regular"))
     ry = np.std(y)
     if ry == 0:
         raise InputError("regular: is zero, the energy ratio is undefined")
-    return float(np.std(d) / ry)
+    # Each signal scaled (exactly) to max 1 about its mean: the ratio of the scaled
+    # spreads times 2**(ed − ey) is the ratio, without squares that overflow.
+    return c.rescale("difference", "energy ratio to regular", np.std(d) / ry, ed - ey)
 
 
 def sideband_level_factor(ta, mesh_order: float, *, revolutions: int = 1, spacing=1.0):
     """SLF: (A(mesh − spacing) + A(mesh + spacing)) / σ(ta), the peak amplitudes of the
     first sidebands of the mesh fundamental over the TSA's standard deviation
     (definition unverified against the original; see diagnostics.md)."""
+    return _slf(ta, mesh_order, revolutions, spacing, "spacing")
+
+
+def _slf(ta, mesh_order, revolutions, spacing, spacing_name: str) -> float:
     x, r = ob.record("ta", ta, revolutions)
+    x = c.unit(x)[0]  # SLF is scale invariant: a peak of 1 keeps the FFT finite
     nyq = ob.nyquist_order(x.size, r)
     mesh = c.positive_orders("mesh_order", mesh_order, nyq, 1 / r)[0]
-    s = v.positive("spacing", spacing)
+    s = v.positive(spacing_name, spacing)
     if mesh - s <= 0 or mesh + s > nyq:
-        raise InputError(f"spacing = {s}: a sideband of mesh order {mesh:g} leaves (0, {nyq:g}]")
+        raise InputError(
+            f"{spacing_name} = {s:.6g}: a sideband of mesh order {mesh:g} leaves (0, {nyq:g}]"
+        )
     k = ob.bins_of(np.array([mesh - s, mesh + s]), x.size, r, None)
     return float(amplitude_spectrum(x)[k].sum() / np.std(x))
 
@@ -146,7 +177,7 @@ class NA4State:
         self.freeze_sigma = (
             None if freeze_sigma is None else v.positive("freeze_sigma", freeze_sigma)
         )
-        self.min_baseline = v.integer("min_baseline", min_baseline, lo=2)
+        self.min_baseline = c.count("min_baseline", min_baseline, lo=2)
         self.variances: list[float] = []
         self.frozen_variance: float | None = None
 
@@ -162,10 +193,15 @@ class NA4State:
 
     def update(self, residual) -> dict[str, float]:
         """Adds one record; returns ``{"na4": ..., "na4_star": ...}`` for it."""
-        d = _sig(residual, "residual")
-        d = d - d.mean()
-        m2 = float(np.mean(d * d))
-        m4 = float(np.mean(d**4))
+        return self._update(residual, "residual")
+
+    def _update(self, record, name: str) -> dict[str, float]:
+        # The moments of the scaled deviation u (d = u·2**e): the variance is stored
+        # in the unit of the records (refused if it overflows), the 4th moment is only
+        # ever divided by a squared variance, so it is kept scaled.
+        u, e = _deviation(_sig(record, name))
+        m2 = c.rescale(name, "variance", np.mean(u * u), 2 * e)
+        m4_scaled = float(np.mean(u**4))
         if (
             self.freeze_sigma is not None
             and self.frozen_variance is None
@@ -174,12 +210,23 @@ class NA4State:
             base = np.asarray(self.variances)
             if m2 > base.mean() + self.freeze_sigma * base.std(ddof=1):
                 self.frozen_variance = float(base.mean())
+        scaled, e_var = c.unit(np.append(self.variances, m2))
+        with np.errstate(over="ignore"):
+            mean_var = float(np.ldexp(np.mean(scaled), e_var))
+        if not np.isfinite(mean_var):
+            raise InputError(f"{name}: the mean variance of the records exceeds the float range")
         self.variances.append(m2)
-        mean_var = float(np.mean(self.variances))
         if mean_var == 0:
-            raise InputError("residual: every record so far is constant: NA4 is undefined")
+            raise InputError(f"{name}: every record so far is constant: NA4 is undefined")
         star = self.frozen_variance if self.frozen_variance is not None else mean_var
-        return {"na4": m4 / mean_var**2, "na4_star": m4 / star**2}
+        return {"na4": _ratio(m4_scaled, mean_var, e), "na4_star": _ratio(m4_scaled, star, e)}
+
+
+def _ratio(m4_scaled: float, variance: float, e: int) -> float:
+    """m4 / variance² with m4 = m4_scaled·2**(4e): the variance is scaled by 2**(−2e)
+    first, so neither m4 nor the squared variance is formed in physical units."""
+    with np.errstate(over="ignore"):  # a variance far above this record's: NA4 -> 0
+        return float(m4_scaled / np.ldexp(variance, -2 * e) ** 2)
 
 
 def na4(residual) -> float:
@@ -243,6 +290,10 @@ def gear_condition_metrics(
     from .filters import tsa_difference, tsa_regular, tsa_residual
 
     x, r = ob.record("ta", ta, revolutions)
+    for name, state in (("na4_state", na4_state), ("nb4_state", nb4_state)):
+        if state is not None and not isinstance(state, NA4State):
+            raise InputError(f"{name} = {c.describe(state)}: must be an NA4State or None")
+    v.positive("sideband_spacing", sideband_spacing)
     out = {
         "rms": rms(x),
         "std": std(x),
@@ -259,9 +310,7 @@ def gear_condition_metrics(
         if residual is None:
             residual = tsa_residual(x, [mesh], revolutions=r)
         out["fm0"] = fm0(x, mesh, revolutions=r)
-        out["sideband_level_factor"] = sideband_level_factor(
-            x, mesh, revolutions=r, spacing=sideband_spacing
-        )
+        out["sideband_level_factor"] = _slf(x, mesh, r, sideband_spacing, "sideband_spacing")
     for name, sig in (("difference", difference), ("regular", regular), ("residual", residual)):
         if sig is not None:
             c.same_length("ta", x, name, _sig(sig, name))
@@ -280,6 +329,6 @@ def gear_condition_metrics(
         out["nb4"] = (
             _normalised_moment(envelope, 4, "envelope")
             if nb4_state is None
-            else nb4_state.update(envelope)["na4"]
+            else nb4_state._update(envelope, "envelope")["na4"]
         )
     return out

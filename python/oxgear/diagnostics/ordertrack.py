@@ -68,17 +68,27 @@ def tacho_pulses(
     array([0.003, 0.203, 0.403])
     """
     x = c.signal("tacho", tacho)
-    fs = v.positive("fs", fs)
+    fs = c.sampling_rate("fs", fs, x.size)
     hysteresis = v.real("hysteresis", hysteresis, lo=0.0, hi=1.0, hi_open=True)
-    t0 = v.real("t0", t0)
+    t0 = c.time_origin(t0, fs)
+    # The crossings do not depend on the waveform's scale: it is scaled (exactly, by
+    # a power of two) to a peak of 1, and the threshold with it, so the percentile
+    # range cannot overflow.
+    x, e = c.unit(x)
     lo_p, hi_p = np.percentile(x, [1.0, 99.0])
     span = hi_p - lo_p
     if span <= 0:
         raise InputError("tacho: is constant (no pulses): is it the right channel?")
-    level = 0.5 * (lo_p + hi_p) if threshold is None else v.real("threshold", threshold)
+    if threshold is None:
+        level = 0.5 * (lo_p + hi_p)
+    else:
+        with np.errstate(over="ignore"):  # an inf level is refused below
+            level = float(np.ldexp(v.real("threshold", threshold), -e))
     if not lo_p < level < hi_p:
+        shown = np.ldexp(level, e) if threshold is None else threshold
         raise InputError(
-            f"threshold = {level}: must lie inside the waveform's range ({lo_p:g}, {hi_p:g})"
+            f"threshold = {shown:.6g}: must lie inside the waveform's range "
+            f"({np.ldexp(lo_p, e):.6g}, {np.ldexp(hi_p, e):.6g})"
         )
     high, low = level + 0.5 * hysteresis * span, level - 0.5 * hysteresis * span
     # Schmitt trigger without a loop over samples: every sample above the band sets
@@ -100,13 +110,22 @@ def tacho_pulses(
     return t0 + (j + frac) / fs
 
 
-def speed_pulses(speed, fs: float, pulses_per_rotation: int = 1, *, t0: float = 0.0):
+def speed_pulses(
+    speed,
+    fs: float,
+    pulses_per_rotation: int = 1,
+    *,
+    t0: float = 0.0,
+    max_memory: float = c.DEFAULT_MAX_MEMORY,
+):
     """Pulse times (s) of a shaft whose speed (rad/s) is known at every sample.
 
     The angle is the trapezoidal integral of ``speed`` from 0 at ``t0``; pulse ``k``
     is the instant the angle reaches ``2πk / pulses_per_rotation`` (interpolated
     linearly between samples). Pass the result to :func:`tsa` or
-    :func:`resample_to_angle`.
+    :func:`resample_to_angle`. The pulse count is estimated first and a request for
+    more pulses than ``max_memory`` (bytes) holds is refused with a
+    :class:`~oxgear.ResourceError`.
 
     Examples
     --------
@@ -116,18 +135,35 @@ def speed_pulses(speed, fs: float, pulses_per_rotation: int = 1, *, t0: float = 
     >>> dx.speed_pulses(w, 1000.0)[:3]
     array([0. , 0.1, 0.2])
     """
-    fs = v.positive("fs", fs)
-    ppr = v.integer("pulses_per_rotation", pulses_per_rotation, lo=1)
     w = c.signal("speed", speed)
+    fs = c.sampling_rate("fs", fs, w.size)
+    ppr = c.count("pulses_per_rotation", pulses_per_rotation, lo=1)
+    t0 = c.time_origin(t0, fs)
     if np.any(w <= 0):
         i = int(np.flatnonzero(w <= 0)[0])
         raise InputError(
             f"speed: must be > 0 at every sample (order tracking needs the shaft to turn "
-            f"one way); speed[{i}] = {w[i]}"
+            f"one way); speed[{i}] = {w[i]:.6g}"
         )
-    angle = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) / fs)])
-    n_pulses = math.floor(angle[-1] * ppr / (2 * math.pi) * (1 + 1e-12)) + 1
-    levels = 2 * math.pi * np.arange(n_pulses) / ppr
+    # Integrated scaled (exactly) to a peak speed of 1, so the sum of two speeds
+    # cannot overflow; the angle itself is refused if beyond the float range.
+    u, e = c.unit(w)
+    with np.errstate(over="ignore"):
+        angle = np.ldexp(np.concatenate([[0.0], np.cumsum(0.5 * (u[1:] + u[:-1]) / fs)]), e)
+        n_pulses = angle[-1] * ppr / (2 * math.pi) * (1 + 1e-12) + 1
+    if not np.isfinite(angle[-1]):
+        raise InputError(
+            f"speed: the shaft angle it integrates to over {w.size} samples at fs = "
+            f"{fs:.6g} Hz exceeds the float range (max speed {w.max():.6g} rad/s)"
+        )
+    # The pulses (and the interpolation's work arrays) before they are allocated.
+    c.memory(
+        f"speed_pulses ({n_pulses:.6g} pulses)",
+        n_pulses * 3 * 8,
+        max_memory,
+        "fewer pulses_per_rotation or a shorter record",
+    )
+    levels = 2 * math.pi * np.arange(math.floor(n_pulses)) / ppr
     return t0 + np.interp(levels, angle, np.arange(w.size) / fs)
 
 
@@ -153,7 +189,7 @@ class AngleSignal(Result):
 
     def rotation_matrix(self, rotations_per_row: int = 1) -> np.ndarray:
         """The samples as (segments, rotations_per_row * samples_per_rotation)."""
-        k = v.integer("rotations_per_row", rotations_per_row, lo=1, hi=self.rotations)
+        k = c.count("rotations_per_row", rotations_per_row, lo=1, hi=self.rotations)
         n = k * self.samples_per_rotation
         segs = self.rotations // k
         return self.x[: segs * n].reshape(segs, n)
@@ -174,8 +210,8 @@ class _Plan:
         return self.pulses[: self.segments * step + 1 : step]
 
 
-def _plan(x_size, fs, t0, pulse_times, ppr, rotations_per_segment) -> _Plan:
-    tp = c.pulse_times(pulse_times, x_size=x_size, fs=fs, t0=t0)
+def _plan(x_size, fs, t0, pulse_times, ppr, rotations_per_segment, max_memory) -> _Plan:
+    tp = c.pulse_times(pulse_times, x_size=x_size, fs=fs, t0=t0, max_memory=max_memory)
     t_end = t0 + (x_size - 1) / fs
     inside = (tp >= t0) & (tp <= t_end)
     if not np.all(inside):
@@ -191,8 +227,10 @@ def _plan(x_size, fs, t0, pulse_times, ppr, rotations_per_segment) -> _Plan:
     need = ppr * rotations_per_segment + 1
     if tp.size < need:
         raise InputError(
-            f"pulse_times: {tp.size} pulse(s) inside the signal; one segment of "
-            f"{rotations_per_segment} rotation(s) at {ppr} pulse(s) per rotation needs {need}"
+            f"pulse_times: {tp.size} pulse(s) inside the signal [{t0:.6g}, {t_end:.6g}] s "
+            f"(its {x_size} samples at fs = {fs:.6g} Hz); one segment of "
+            f"num_rotations = {rotations_per_segment} rotation(s) at pulses_per_rotation = "
+            f"{ppr} needs {need}"
         )
     segments = (tp.size - 1) // (ppr * rotations_per_segment)
     return _Plan(tp, np.arange(tp.size) / ppr, segments, rotations_per_segment, ppr)
@@ -227,20 +265,59 @@ def _sample_at(x: np.ndarray, u: np.ndarray, method: str) -> np.ndarray:
     return interp(knots, x[lo:hi])(u)
 
 
-def _samples_per_segment(plan: _Plan, fs, samples_per_rotation, resample_factor) -> int:
+#: Bytes per resampled sample: the angle grid, its times, the sample positions, the
+#: interpolation's indices and fractions, the result and its temporaries.
+BYTES_PER_RESAMPLED = 10 * 8
+
+
+def _samples_per_segment(
+    plan: _Plan, fs, samples_per_rotation, resample_factor, max_memory, what: str, rows=None
+) -> int:
+    """Samples per segment, refused up front when ``rows`` resampled rows (default:
+    one per segment) do not fit in ``max_memory``."""
     if samples_per_rotation is not None:
-        spr = v.integer("samples_per_rotation", samples_per_rotation, lo=4)
-        return spr * plan.rotations_per_segment
-    # MATLAB: N = round(min(diff(segment starts)) * fs): never more samples than the
-    # fastest segment had, so no segment is upsampled beyond its data.
-    shortest = float(np.min(np.diff(plan.segment_bounds())))
-    n = round(shortest * fs)
-    if n < 4:
+        n, name = _imposed_samples(plan, fs, samples_per_rotation), "samples_per_rotation"
+    else:
+        n, name = _recorded_samples(plan, fs) * resample_factor, "resample_factor"
+    c.memory(
+        f"{what} ({plan.segments} segment(s) of {n} samples)",
+        float(plan.segments if rows is None else rows) * n * BYTES_PER_RESAMPLED,
+        max_memory,
+        f"a smaller {name}, or fewer rotations",
+    )
+    return n
+
+
+def _shortest_segment(plan: _Plan) -> float:
+    return float(np.min(np.diff(plan.segment_bounds())))
+
+
+def _imposed_samples(plan: _Plan, fs, samples_per_rotation) -> int:
+    spr = c.count("samples_per_rotation", samples_per_rotation, lo=4)
+    shortest = _shortest_segment(plan)
+    if shortest * fs < 1:
+        # A segment shorter than one sample holds no data to resample (and its
+        # duration may not even be a normal float).
         raise InputError(
-            f"pulse_times: the shortest segment ({shortest:.3g} s) holds {n} sample(s) at "
-            f"fs = {fs:g} Hz, fewer than 4: pulses too close (is pulses_per_rotation right?)"
+            f"pulse_times: the shortest segment ({shortest:.3g} s) is shorter than one "
+            f"sample at fs = {fs:g} Hz: pulses too close (is pulses_per_rotation right?)"
         )
-    return n * resample_factor
+    return spr * plan.rotations_per_segment
+
+
+def _recorded_samples(plan: _Plan, fs) -> int:
+    """MATLAB: N = round(min(diff(segment starts)) * fs): never more samples than the
+    fastest segment had, so no segment is upsampled beyond its data."""
+    shortest = _shortest_segment(plan)
+    n = shortest * fs
+    if n < 3.5:  # rounds to fewer than 4
+        raise InputError(
+            f"pulse_times: the shortest segment ({shortest:.3g} s) holds {round(n)} "
+            f"sample(s) at fs = {fs:g} Hz, fewer than 4: pulses too close (is "
+            f"pulses_per_rotation right?)"
+        )
+    # Capped where a Python int would stop fitting numpy's (the memory check refuses it).
+    return round(n) if n < c.INDEX_MAX else c.INDEX_MAX
 
 
 def _resample(x, fs, t0, plan: _Plan, n_seg: int, method: str, angle_model: str):
@@ -264,6 +341,7 @@ def resample_to_angle(
     method: str = "linear",
     angle_model: str = "cubic",
     t0: float = 0.0,
+    max_memory: float = c.DEFAULT_MAX_MEMORY,
 ) -> AngleSignal:
     """Resamples ``x`` at equal shaft-angle steps over every complete rotation.
 
@@ -284,6 +362,9 @@ def resample_to_angle(
         Interpolation of ``x`` between its samples.
     angle_model : {"cubic", "linear"}
         How the angle runs between pulses (see the module docstring).
+    max_memory : float
+        Bytes the resampling may use; a request above it is refused up front with
+        a :class:`~oxgear.ResourceError` quoting the estimate.
 
     Returns
     -------
@@ -301,13 +382,13 @@ def resample_to_angle(
     (1, 64)
     """
     x = c.signal("x", x)
-    fs = v.positive("fs", fs)
-    ppr = v.integer("pulses_per_rotation", pulses_per_rotation, lo=1)
-    method = v.choice("method", method, METHODS)
-    angle_model = v.choice("angle_model", angle_model, ANGLE_MODELS)
-    t0 = v.real("t0", t0)
-    plan = _plan(x.size, fs, t0, pulse_times, ppr, 1)
-    n = _samples_per_segment(plan, fs, samples_per_rotation, 1)
+    fs = c.sampling_rate("fs", fs, x.size)
+    ppr = c.count("pulses_per_rotation", pulses_per_rotation, lo=1)
+    method = c.choice("method", method, METHODS)
+    angle_model = c.choice("angle_model", angle_model, ANGLE_MODELS)
+    t0 = c.time_origin(t0, fs)
+    plan = _plan(x.size, fs, t0, pulse_times, ppr, 1, max_memory)
+    n = _samples_per_segment(plan, fs, samples_per_rotation, 1, max_memory, "resample_to_angle")
     rows, times = _resample(x, fs, t0, plan, n, method, angle_model)
     return AngleSignal(
         x=rows.ravel(),

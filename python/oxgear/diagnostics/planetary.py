@@ -33,7 +33,6 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.signal import get_window
 
 from .. import _validate as v
 from ..errors import InputError
@@ -56,11 +55,14 @@ class PlanetaryTeeth:
 
     def __post_init__(self):
         for name in ("sun", "planet", "ring"):
-            v.integer(name, getattr(self, name), lo=3)
-        angles = tuple(float(a) for a in self.planet_angles_deg)
-        if not angles:
-            raise InputError("planet_angles_deg: needs at least one planet")
-        object.__setattr__(self, "planet_angles_deg", angles)
+            object.__setattr__(self, name, c.count(name, getattr(self, name), lo=3))
+        a = np.atleast_1d(v.finite_array("planet_angles_deg", self.planet_angles_deg))
+        if a.ndim != 1 or a.size == 0:
+            raise InputError(
+                f"planet_angles_deg: needs a 1-D list of at least one planet angle, got "
+                f"shape {a.shape}"
+            )
+        object.__setattr__(self, "planet_angles_deg", tuple(a.tolist()))
 
     @classmethod
     def from_set(cls, ps) -> PlanetaryTeeth:
@@ -71,7 +73,8 @@ class PlanetaryTeeth:
 
     @classmethod
     def equally_spaced(cls, sun: int, planet: int, ring: int, n_planets: int):
-        n = v.integer("n_planets", n_planets, lo=1)
+        # One planet per ring tooth at most (and the angles are allocated).
+        n = c.count("n_planets", n_planets, lo=1, hi=c.count("ring", ring, lo=3))
         return cls(sun, planet, ring, tuple(360.0 * k / n for k in range(n)))
 
 
@@ -103,19 +106,27 @@ class Separation(Result):
         return plot_separation(self, ax=ax, **kwargs)
 
 
-def _window(window, window_teeth, tukey_alpha, spt: int) -> tuple[str, np.ndarray]:
-    """The pass window: its kind and its weights over ``window_teeth`` tooth steps."""
-    kind = v.choice("window", window, WINDOWS)
-    width = round(v.positive("window_teeth", window_teeth) * spt)
+def _window(window, window_teeth, tukey_alpha, spt: int, size: int) -> tuple[str, np.ndarray]:
+    """The pass window: its kind and its weights over ``window_teeth`` tooth steps
+    (at most ``size`` samples, the record's length)."""
+    kind = c.choice("window", window, WINDOWS)
+    teeth = v.positive("window_teeth", window_teeth)
+    if teeth * spt > size:
+        # A window longer than the record has no complete pass (and would be allocated).
+        raise InputError(
+            f"window_teeth = {teeth:.6g}: {teeth * spt:.6g} samples, longer than the "
+            f"record's {size}; must be <= {size / spt:.6g} tooth steps"
+        )
+    width = round(teeth * spt)
     if width < 1:
-        raise InputError(f"window_teeth = {window_teeth}: narrower than one sample")
+        raise InputError(f"window_teeth = {teeth:.6g}: narrower than one sample")
     alpha = v.real("tukey_alpha", tukey_alpha, lo=0.0, hi=1.0)
     if kind == "rectangular":
         return kind, np.ones(width)
     # Periodic windows: copies one tooth apart overlap-add to a constant; the tiny
     # offset keeps the end taps' weight above zero, so no sample they reach is lost.
     spec = "hann" if kind == "hann" else ("tukey", alpha)
-    return kind, get_window(spec, width, fftbins=True) + 1e-12
+    return kind, c.window("window", spec, width, fftbins=True) + 1e-12
 
 
 def _overlap_add(records, passes, size: int, w: np.ndarray):
@@ -197,8 +208,9 @@ def planet_separation(
     >>> s.planets.shape, s.complete
     ((3, 256), True)
     """
-    spt = v.integer("samples_per_tooth", samples_per_tooth, lo=1)
+    spt = c.count("samples_per_tooth", samples_per_tooth, lo=1)
     rec = c.signal("x", x)
+    teeth = _teeth(teeth)
     n_rev = teeth.ring * spt
     if rec.size % n_rev:
         raise InputError(
@@ -207,7 +219,8 @@ def planet_separation(
         )
     revs = rec.size // n_rev
     theta_t = v.real("transducer_angle_deg", transducer_angle_deg)
-    kind, w = _window(window, window_teeth, tukey_alpha, spt)
+    kind, w = _window(window, window_teeth, tukey_alpha, spt, rec.size)
+    _member_memory(teeth, spt, revs * len(teeth.planet_angles_deg), w.size)
     records = rec[None, :]
     phi = np.asarray(teeth.planet_angles_deg)
     # Carrier sample at which planet p passes the transducer in revolution r.
@@ -282,14 +295,10 @@ def virtual_transducer_average(
     planet : int
         The planet whose passes are used.
     """
-    spt = v.integer("samples_per_tooth", samples_per_tooth, lo=1)
+    spt = c.count("samples_per_tooth", samples_per_tooth, lo=1)
     recs = v.finite_array("records", records, ndim=2)
-    pos = np.asarray(ring_tooth_positions)
-    if pos.shape != (recs.shape[0],) or not np.issubdtype(pos.dtype, np.integer):
-        raise InputError(
-            f"ring_tooth_positions: needs one integer ring tooth per record "
-            f"({recs.shape[0]}), got {pos.tolist()!r}"
-        )
+    teeth = _teeth(teeth)
+    pos = _tooth_positions(ring_tooth_positions, recs.shape[0])
     n_rev = teeth.ring * spt
     if recs.shape[1] % n_rev:
         raise InputError(
@@ -297,8 +306,9 @@ def virtual_transducer_average(
             f"revolutions of {n_rev} samples"
         )
     revs = recs.shape[1] // n_rev
-    p = v.integer("planet", planet, lo=0, hi=len(teeth.planet_angles_deg) - 1)
-    kind, w = _window(window, window_teeth, tukey_alpha, spt)
+    p = c.count("planet", planet, lo=0, hi=len(teeth.planet_angles_deg) - 1)
+    kind, w = _window(window, window_teeth, tukey_alpha, spt, recs.shape[1])
+    _member_memory(teeth, spt, revs * recs.shape[0], w.size)
     theta = 360.0 * pos / teeth.ring
     frac = np.mod(theta - teeth.planet_angles_deg[p], 360.0) / 360.0
     centres = np.rint((np.arange(revs)[None, :] + frac[:, None]) * n_rev).astype(np.intp)
@@ -327,6 +337,44 @@ def virtual_transducer_average(
     return _separation(planets, sun, cov, s_cov, spt, teeth, notes, kind, w.size, revs, used)
 
 
+def _teeth(teeth) -> PlanetaryTeeth:
+    if not isinstance(teeth, PlanetaryTeeth):
+        raise InputError(
+            f"teeth = {c.describe(teeth)}: must be a PlanetaryTeeth "
+            f"(PlanetaryTeeth.from_set(planetary_set) or PlanetaryTeeth.equally_spaced)"
+        )
+    return teeth
+
+
+def _tooth_positions(positions, n_records: int) -> np.ndarray:
+    """One integer ring tooth per record, as numpy integers."""
+    try:
+        pos = np.asarray(positions)
+    except (TypeError, ValueError):  # ragged nesting
+        pos = None
+    ok = pos is not None and pos.shape == (n_records,) and np.issubdtype(pos.dtype, np.integer)
+    if not ok:
+        raise InputError(
+            f"ring_tooth_positions: needs one integer ring tooth per record "
+            f"({n_records}, the rows of records), got {c.describe(positions)}"
+        )
+    return pos
+
+
+def _member_memory(teeth: PlanetaryTeeth, spt: int, passes: int, width: int) -> None:
+    """Refuses up front a separation whose arrays would not fit: the members'
+    revolutions (sums and weights) and, for the planets and the sun, every pass
+    window's indices, gathered samples and weights."""
+    n_planets = len(teeth.planet_angles_deg)
+    samples = (n_planets + 1) * (teeth.planet + teeth.sun) * spt + 2 * passes * width
+    c.memory(
+        f"the separation ({passes} pass(es) of {width} samples, {n_planets} planet(s))",
+        samples * 4 * 8,
+        c.DEFAULT_MAX_MEMORY,
+        "fewer samples_per_tooth or a narrower window_teeth",
+    )
+
+
 def fault_orders(
     orders,
     member: str,
@@ -350,19 +398,49 @@ def fault_orders(
     >>> [round(float(f), 2) for f in dx.fault_orders(o, "sun", mesh_harmonics=[2], num_sidebands=1)]
     [183.86, 198.0, 212.14]
     """
-    member = v.choice("member", member, ("sun", "planet", "ring"))
-    f_fault = getattr(orders, f"{member}_fault")
-    ns = v.integer("num_sidebands", num_sidebands, lo=0)
-    nc = v.integer("carrier_sidebands", carrier_sidebands, lo=0)
-    m = np.asarray(mesh_harmonics, float)
+    member = c.choice("member", member, ("sun", "planet", "ring"))
+    f_fault, mesh, carrier = _characteristic(orders, member)
+    ns = c.count("num_sidebands", num_sidebands, lo=0)
+    nc = c.count("carrier_sidebands", carrier_sidebands, lo=0)
+    m = np.atleast_1d(v.finite_array("mesh_harmonics", mesh_harmonics))
+    if m.ndim != 1 or m.size == 0 or np.any(m <= 0):
+        raise InputError(
+            f"mesh_harmonics = {c.describe(mesh_harmonics)}: must be a non-empty list of "
+            f"positive harmonic numbers"
+        )
+    c.memory(
+        f"fault_orders ({m.size} harmonic(s) × {2 * ns + 1} × {2 * nc + 1} sidebands)",
+        float(m.size) * (2 * ns + 1) * (2 * nc + 1) * 8 * 4,
+        c.DEFAULT_MAX_MEMORY,
+        "fewer num_sidebands or carrier_sidebands",
+    )
     n = np.arange(-ns, ns + 1)
     k = np.arange(-nc, nc + 1)
-    grid = (
-        m[:, None, None] * orders.mesh
-        + n[None, :, None] * f_fault
-        + k[None, None, :] * orders.carrier
-    ).ravel()
-    return np.unique(np.round(grid[grid > 0], 12))
+    with np.errstate(over="ignore", invalid="ignore"):
+        grid = (
+            m[:, None, None] * mesh + n[None, :, None] * f_fault + k[None, None, :] * carrier
+        ).ravel()
+    if not np.all(np.isfinite(grid)):
+        raise InputError(
+            f"mesh_harmonics = {c.describe(mesh_harmonics)}: the fault orders exceed the "
+            f"float range (harmonic {m.max():.6g} of mesh order {mesh:.6g})"
+        )
+    pos = grid[grid > 0]
+    # Rounded to 12 decimals to merge coincident orders; above 1e15 a float has no
+    # decimals left to round (and np.round would overflow scaling it by 1e12).
+    with np.errstate(over="ignore", invalid="ignore"):
+        return np.unique(np.where(pos < 1e15, np.round(pos, 12), pos))
+
+
+def _characteristic(orders, member: str) -> tuple[float, float, float]:
+    """The fault, mesh and carrier orders of ``orders`` (finite reals)."""
+    names = (f"{member}_fault", "mesh", "carrier")
+    if not all(hasattr(orders, a) for a in names):
+        raise InputError(
+            f"orders = {c.describe(orders)}: must be the CharacteristicOrders of a "
+            f"planetary set (PlanetarySet.orders()), with {', '.join(names)}"
+        )
+    return tuple(v.real(f"orders.{a}", getattr(orders, a)) for a in names)
 
 
 def sideband_levels(
@@ -378,6 +456,8 @@ def sideband_levels(
     """Spectrum levels at ``center_order + k·spacing`` for k = −K…K, and the
     asymmetry of each pair (upper − lower: dB, or ratio when linear), as in McFadden &
     Smith (1985) for the planet-pass sidebands ``fm ± k·N·fc`` of a ring transducer.
+    With ``db=False`` an empty lower sideband (a ratio with no denominator) is
+    refused; in dB it reads the floor of :func:`order_spectrum`.
 
     Examples
     --------
@@ -390,16 +470,36 @@ def sideband_levels(
     ([96.0, 99.0, 102.0], [0.5, 1.0, 0.25], 0.5)
     """
     x, r = ob.record("ta", ta, revolutions)
-    k_max = v.integer("num_sidebands", num_sidebands, lo=1)
+    k_max = c.count("num_sidebands", num_sidebands, lo=1)
     sp = v.positive("spacing", spacing)
-    k = np.arange(-k_max, k_max + 1)
-    where = v.positive("center_order", center_order) + k * sp
+    centre = v.positive("center_order", center_order)
     nyq = ob.nyquist_order(x.size, r)
-    if where[0] <= 0 or where[-1] > nyq:
-        raise InputError(f"sidebands of order {center_order:g} ± {k_max}×{sp:g} leave (0, {nyq:g}]")
+    # Checked on the outermost pair before the orders are allocated: a sideband count
+    # that cannot fit in the spectrum is refused at once, however large.
+    if centre - k_max * sp <= 0 or centre + k_max * sp > nyq:
+        raise InputError(
+            f"center_order = {centre:.6g} ± num_sidebands = {k_max} × spacing = {sp:.6g}: "
+            f"the outer sidebands (orders {centre - k_max * sp:.6g} and "
+            f"{centre + k_max * sp:.6g}) leave (0, {nyq:g}], the orders of the record"
+        )
+    c.memory(
+        f"sideband_levels ({2 * k_max + 1} orders)",
+        (2 * k_max + 1) * 8 * 6,
+        c.DEFAULT_MAX_MEMORY,
+        "fewer num_sidebands",
+    )
+    k = np.arange(-k_max, k_max + 1)
+    where = centre + k * sp
     bins = np.rint(where * r).astype(np.intp)
     ob.bins_of(where, x.size, r, None)  # refuses orders between bins
     vals = order_spectrum(x, r, scale=scale, db=db)[1][bins]
     upper, lower = vals[k_max + 1 :], vals[:k_max][::-1]
-    asym = upper - lower if db else upper / lower
-    return {"orders": where, "values": vals, "asymmetry": asym}
+    if db:  # empty bins read the finite dB floor of order_spectrum
+        return {"orders": where, "values": vals, "asymmetry": upper - lower}
+    if np.any(lower == 0):
+        j = int(np.flatnonzero(lower == 0)[0])
+        raise InputError(
+            f"ta: the lower sideband at order {where[k_max - 1 - j]:.6g} is empty, so the "
+            f"ratio asymmetry is undefined: use db=True (an empty bin reads a finite floor)"
+        )
+    return {"orders": where, "values": vals, "asymmetry": upper / lower}

@@ -4,16 +4,43 @@ the Axes it drew on; nothing is shown or saved here."""
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
-from ..plotting import _axes
+from .. import _validate as v
+from ..errors import InputError
+from ..plotting import _axes as _new_or_given_axes
+from . import _checks as c
 from . import _orderbins as ob
 from .spectra import order_spectrum
 
 
+def _axes(ax, figsize):
+    """A new figure's Axes, or the matplotlib Axes given."""
+    if ax is not None:
+        from matplotlib.axes import Axes
+
+        if not isinstance(ax, Axes):
+            raise InputError(f"ax = {c.describe(ax)}: must be a matplotlib Axes or None")
+    return _new_or_given_axes(ax, figsize=figsize)
+
+
+def _result(name: str, value, cls):
+    if not isinstance(value, cls):
+        raise InputError(f"{name} = {c.describe(value)}: must be a {cls.__name__}")
+    return value
+
+
 def plot_angle_record(ta, revolutions: int = 1, ax=None, *, label=None, **kwargs):
     """An angle-domain record against shaft angle (degrees)."""
-    x, r = ob.record("ta", ta, revolutions)
+    return _plot_record("ta", ta, revolutions, ax, label, **kwargs)
+
+
+def _plot_record(name, ta, revolutions, ax, label, **kwargs):
+    x, r = ob.record(name, ta, revolutions)
+    if label is not None and not isinstance(label, str | numbers.Number):
+        raise InputError(f"label = {c.describe(label)}: must be a string or None")
     ax = _axes(ax, figsize=(7.0, 3.0))
     ax.plot(360.0 * r * np.arange(x.size) / x.size, x, label=label, **kwargs)
     ax.set_xlabel("shaft angle (°)")
@@ -28,8 +55,9 @@ def plot_order_spectrum(
 ):
     """Order spectrum as stems-free lines (RMS in dB by default)."""
     orders, values = order_spectrum(ta, revolutions, scale=scale, db=db)
+    top = orders[-1] if max_order is None else v.real("max_order", max_order, lo=0.0)
     ax = _axes(ax, figsize=(7.0, 3.0))
-    keep = orders <= (max_order if max_order is not None else orders[-1])
+    keep = orders <= top
     ax.plot(orders[keep], values[keep], **kwargs)
     ax.set_xlabel("order (per revolution)")
     ax.set_ylabel(f"{scale}{' (dB)' if db else ''}")
@@ -38,10 +66,10 @@ def plot_order_spectrum(
 
 def plot_demodulation(am, pm, revolutions: int = 1, ax=None):
     """AM (left axis) and PM in degrees (right axis) against shaft angle."""
-    ax = plot_angle_record(am, revolutions, ax, color="C0")
+    pm = c.signal("pm", pm)
+    ax = _plot_record("am", am, revolutions, ax, None, color="C0")
     ax.set_ylabel("amplitude modulation", color="C0")
     twin = ax.twinx()
-    pm = np.asarray(pm)
     twin.plot(360.0 * revolutions * np.arange(pm.size) / pm.size, np.degrees(pm), color="C1")
     twin.set_ylabel("phase modulation (°)", color="C1")
     return ax
@@ -50,6 +78,10 @@ def plot_demodulation(am, pm, revolutions: int = 1, ax=None):
 def plot_time_frequency(tf, ax=None, *, db: bool = False, **kwargs):
     """Image of a :class:`TimeFrequency` (angle in degrees and orders in the angle
     domain)."""
+    from .timefreq import TimeFrequency
+
+    tf = _result("tf", tf, TimeFrequency)
+    db = c.flag("db", db)
     ax = _axes(ax, figsize=(7.0, 4.0))
     vals = np.asarray(tf.values, float)
     if db:
@@ -70,6 +102,9 @@ def plot_time_frequency(tf, ax=None, *, db: bool = False, **kwargs):
 
 def plot_separation(sep, ax=None, **kwargs):
     """Separated planet averages against planet-tooth number."""
+    from .planetary import Separation
+
+    sep = _result("sep", sep, Separation)
     ax = _axes(ax, figsize=(7.0, 3.0))
     for p, avg in enumerate(sep.planets):
         teeth = np.arange(avg.size) / sep.samples_per_tooth

@@ -17,7 +17,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from . import _checks as c
 from . import indicators as ind
+
+
+def _mean(x) -> float:
+    u, e = c.unit(ind._sig(x))  # the mean of values near the float limit overflows
+    return c.rescale("x", "mean", np.mean(u), e)
 
 
 def _crest_about_mean(x) -> float:
@@ -25,7 +31,7 @@ def _crest_about_mean(x) -> float:
 
 
 STATISTICS: dict[str, Callable] = {
-    "mean": lambda x: float(np.mean(ind._sig(x))),
+    "mean": _mean,
     "std": ind.std,
     "skewness": ind.skewness,
     "kurtosis": ind.kurtosis,
@@ -92,19 +98,38 @@ def statistics_table(
     >>> round(t["kurtosis", "tone"], 12), round(t["crest_factor", "tone"], 12)
     (1.5, 1.414213562373)
     """
-    if not signals:
-        raise InputError("signals: needs at least one named signal")
-    specs = []
-    for r in rows or tuple(STATISTICS):
-        if isinstance(r, tuple):
-            specs.append(r)
-        elif r in STATISTICS:
-            specs.append((r, STATISTICS[r]))
-        elif r in _EXTRA:
-            specs.append((r, getattr(ind, r)))
-        else:
-            raise InputError(
-                f"rows: unknown statistic {r!r}; known: {', '.join([*STATISTICS, *_EXTRA])}"
-            )
+    if not isinstance(signals, Mapping) or not signals:
+        raise InputError(
+            f"signals = {c.describe(signals)}: needs a mapping of at least one named signal"
+        )
+    specs = [_row(r) for r in _rows(rows)]
     values = np.array([[fn(sig) for sig in signals.values()] for _, fn in specs], float)
     return StatisticsTable(tuple(n for n, _ in specs), tuple(signals), values)
+
+
+def _rows(rows) -> Sequence:
+    """The row specs; None or an empty list: the default rows."""
+    is_list = isinstance(rows, Sequence) and not isinstance(rows, str)
+    if rows is None or (is_list and len(rows) == 0):
+        return tuple(STATISTICS)
+    if not is_list:
+        raise InputError(
+            f"rows = {c.describe(rows)}: must be a non-empty list of statistic names or "
+            f"(name, callable) pairs"
+        )
+    return rows
+
+
+def _row(r) -> tuple[str, Callable]:
+    """A row spec: a known statistic's name, or a (name, callable) pair."""
+    if isinstance(r, tuple):
+        if len(r) != 2 or not isinstance(r[0], str) or not callable(r[1]):
+            raise InputError(f"rows: {c.describe(r)} is not a (name, callable) pair")
+        return r
+    if isinstance(r, str) and r in STATISTICS:
+        return r, STATISTICS[r]
+    if isinstance(r, str) and r in _EXTRA:
+        return r, getattr(ind, r)
+    raise InputError(
+        f"rows: unknown statistic {c.describe(r)}; known: {', '.join([*STATISTICS, *_EXTRA])}"
+    )

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import fft as sfft
-from scipy.signal import ShortTimeFFT, get_window, hilbert, oaconvolve
+from scipy.signal import ShortTimeFFT, hilbert, oaconvolve
 
 from .. import _validate as v
 from ..errors import InputError
@@ -59,10 +59,21 @@ class TimeFrequency(Result):
 
 def _common(x, fs, domain, max_memory):
     x = c.signal("x", x, min_length=4)
-    fs = v.positive("fs", fs)
-    domain = v.choice("domain", domain, DOMAINS)
+    fs = c.sampling_rate("fs", fs, x.size)
+    domain = c.choice("domain", domain, DOMAINS)
     v.positive("max_memory", max_memory)
     return x, fs, domain
+
+
+def _hop(hop, n: int) -> int:
+    """An output step of 1 to n samples (a larger one gives the same single frame,
+    and a huge integer would overflow numpy's)."""
+    return c.count("hop", hop, lo=1, hi=n)
+
+
+def _scaled_values(values: np.ndarray, e: int) -> np.ndarray:
+    """values·2**e in the dtype of ``values``, refused (naming x) when beyond it."""
+    return c.rescale("x", "distribution", values, e)
 
 
 def stft(
@@ -91,12 +102,17 @@ def stft(
     """
     x, fs, domain = _common(x, fs, domain, max_memory)
     nperseg = v.integer("nperseg", nperseg, lo=4, hi=x.size)
-    hop = v.integer("hop", nperseg // 4 if hop is None else hop, lo=1)
-    win = get_window(window, nperseg)
+    hop = _hop(nperseg // 4 if hop is None else hop, x.size)
+    # Estimated before anything is built: at most (N + nperseg) / hop + 2 slices (the
+    # segments run past both ends) of nperseg // 2 + 1 complex bins and their moduli.
+    n_slices = (x.size + nperseg) // hop + 2
+    c.memory("stft", n_slices * (nperseg // 2 + 1) * (16 + 8), max_memory)
+    win = c.window("window", window, nperseg)
     sft = ShortTimeFFT(win, hop, fs, fft_mode="onesided2X", scale_to="magnitude")
-    n_slices = sft.p_max(x.size) - sft.p_min
-    c.memory("stft", n_slices * sft.f_pts * (16 + 8), max_memory)
-    values = np.abs(sft.stft(x))
+    # Linear in x: computed on x scaled (exactly) to a peak of 1, so the FFT sums
+    # cannot overflow, then scaled back.
+    u, e = c.unit(x)
+    values = _scaled_values(np.abs(sft.stft(u)), e)
     return TimeFrequency(
         time=sft.t(x.size),
         frequency=sft.f,
@@ -147,29 +163,26 @@ def cwt(
     array([0., 2., 0.], dtype=float32)
     """
     x, fs, domain = _common(x, fs, domain, max_memory)
-    f = np.atleast_1d(v.finite_array("frequencies", frequencies))
-    if f.ndim != 1 or f.size == 0 or np.any(f <= 0) or np.any(f > fs / 2):
-        raise InputError(
-            f"frequencies: must be a non-empty list in (0, {fs / 2:g}] (the Nyquist "
-            f"limit); got min {f.min():g}, max {f.max():g}"
-        )
+    f = _frequencies(frequencies, fs)
     w0 = v.real("omega0", omega0, lo=5.0)
-    hop = v.integer("hop", hop, lo=1)
+    hop = _hop(hop, x.size)
     n = x.size
     n_out = -(-n // hop)
     block = max(1, CHUNK_BYTES // (32 * n))
     c.memory("cwt", f.size * n_out * 4 + 2 * 16 * n + block * 32 * n, max_memory)
-    spec = sfft.fft(x)
+    u, e = c.unit(x)  # linear in x: computed at a peak of 1 (exact), scaled back
+    spec = sfft.fft(u)
     freqs = sfft.fftfreq(n, 1.0 / fs)
     out = np.empty((f.size, n_out), np.float32)
     for i in range(0, f.size, block):
         fc = f[i : i + block, None]
-        resp = np.where(freqs > 0, 2.0 * np.exp(-0.5 * (w0 * (freqs / fc - 1.0)) ** 2), 0.0)
+        with np.errstate(over="ignore"):  # far from f_c the Gaussian is 0, not an error
+            resp = np.where(freqs > 0, 2.0 * np.exp(-0.5 * (w0 * (freqs / fc - 1.0)) ** 2), 0.0)
         out[i : i + block] = np.abs(sfft.ifft(spec * resp, axis=1)[:, ::hop])
     return TimeFrequency(
         time=np.arange(0, n, hop) / fs,
         frequency=f,
-        values=out,
+        values=_scaled_values(out, e),
         method="cwt-morlet",
         domain=domain,
         kind="magnitude",
@@ -226,12 +239,13 @@ def wigner_ville(
     (125.0, 1.0)
     """
     x, fs, domain = _common(x, fs, domain, max_memory)
+    analytic = c.flag("analytic", analytic)
     n = x.size
-    L = n + n % 2 if lag_length is None else v.integer("lag_length", lag_length, lo=4)
-    hop = v.integer("hop", hop, lo=1)
+    L = n + n % 2 if lag_length is None else c.count("lag_length", lag_length, lo=4)
+    hop = _hop(hop, n)
     half_t = 0
     if time_smoothing is not None:
-        g_len = v.integer("time_smoothing", time_smoothing, lo=3)
+        g_len = c.count("time_smoothing", time_smoothing, lo=3)
         if g_len % 2 == 0:
             raise InputError(f"time_smoothing = {g_len}: must be odd (a centred window)")
         half_t = g_len // 2
@@ -246,18 +260,28 @@ def wigner_ville(
         + 6 * 16 * (rows + 2 * half_t) * (L // 2 + 1),
         max_memory,
     )
-    z = hilbert(x) if analytic else x.astype(complex)
+    # Quadratic in x: computed at a peak of 1 (exact), scaled back by 2**(2e).
+    u, e = c.unit(x)
+    z = hilbert(u) if analytic else u.astype(complex)
     m_half = L // 2
     # The kernel is Hermitian in the lag (K(n, −m) = K(n, m)*, the window symmetric),
     # so its FFT is real: only lags 0…L/2 are formed and hfft does the rest (the
     # unpaired lag ±L/2 of an even L enters by its real part, the mean of the pair).
     lags = np.arange(m_half + 1)
-    h = get_window(lag_window, 2 * m_half + 1, fftbins=False)[lags + m_half]
+    h = c.window("lag_window", lag_window, 2 * m_half + 1, fftbins=False)[lags + m_half]
+    # Σ h over all lags −L/2…L/2−1 (the normalisation a tone of amplitude A reads A²),
+    # checked before the work (a window with negative taps may sum to zero).
+    norm = 2 * h.sum() - h[0] - (h[-1] if L % 2 == 0 else 0.0)
+    if not norm > 0:
+        raise InputError(
+            f"lag_window = {c.describe(lag_window)}: its weights over the lags sum to "
+            f"{norm:.6g}, must be > 0"
+        )
     pad = m_half + half_t
     zp = np.pad(z, (pad, pad))
     g = None
     if half_t:
-        g = get_window("hann", 2 * half_t + 3, fftbins=False)[1:-1]  # no zero end taps
+        g = c.window("hann", "hann", 2 * half_t + 3, fftbins=False)[1:-1]  # no zero end taps
         g /= g.sum()
     out = np.empty((L, n_out), np.float32)
     t_out = np.arange(0, n, hop)
@@ -271,12 +295,11 @@ def wigner_ville(
         else:
             kern = _lag_kernel(zp, t + pad, lags, h)
         out[:, i : i + t.size] = sfft.hfft(kern, n=L, axis=1).T
-    # Σ h over all lags −L/2…L/2−1 (the normalisation a tone of amplitude A reads A²).
-    out /= 2 * h.sum() - h[0] - (h[-1] if L % 2 == 0 else 0.0)
+    out /= norm
     return TimeFrequency(
         time=t_out / fs,
         frequency=np.arange(L) * fs / (2 * L),
-        values=out,
+        values=_scaled_values(out, 2 * e),
         method="spwvd" if half_t else ("pwvd" if lag_length is not None else "wvd"),
         domain=domain,
         kind="distribution",
@@ -288,6 +311,22 @@ def wigner_ville(
             "analytic": bool(analytic),
         },
     )
+
+
+def _frequencies(frequencies, fs: float) -> np.ndarray:
+    """Centre frequencies: a non-empty 1-D list in (0, fs/2]."""
+    f = v.finite_array("frequencies", frequencies)
+    if f.ndim > 1 or f.size == 0:
+        raise InputError(
+            f"frequencies: must be a non-empty 1-D list of frequencies, got shape {f.shape}"
+        )
+    f = np.atleast_1d(f)
+    if np.any(f <= 0) or np.any(f > fs / 2):
+        raise InputError(
+            f"frequencies: must be a non-empty list in (0, {fs / 2:.6g}] (the Nyquist "
+            f"limit); got min {f.min():.6g}, max {f.max():.6g}"
+        )
+    return f
 
 
 def _lag_kernel(zp: np.ndarray, centres: np.ndarray, lags: np.ndarray, h: np.ndarray):

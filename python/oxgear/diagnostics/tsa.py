@@ -16,7 +16,6 @@ from typing import NamedTuple
 import numpy as np
 from scipy import fft as sfft
 
-from .. import _validate as v
 from . import _checks as c
 from .ordertrack import ANGLE_MODELS, _plan, _resample, _samples_per_segment
 
@@ -48,6 +47,7 @@ def tsa(
     samples_per_rotation: int | None = None,
     angle_model: str = "linear",
     t0: float = 0.0,
+    max_memory: float = c.DEFAULT_MAX_MEMORY,
 ) -> TSA:
     """Time-synchronous average of ``x`` over the shaft rotations marked by pulses.
 
@@ -80,6 +80,10 @@ def tsa(
         spline through all pulses, which follows speed changes within an interval.
     t0 : float
         Time of the first sample (s).
+    max_memory : float
+        Bytes the resampling may use: the number of samples per segment is known
+        before any work, and a request above it is refused with a
+        :class:`~oxgear.ResourceError` quoting the estimate.
 
     Returns
     -------
@@ -106,15 +110,17 @@ def tsa(
     (2048, 60.0)
     """
     x = c.signal("x", x)
-    fs = v.positive("fs", fs)
-    ppr = v.integer("pulses_per_rotation", pulses_per_rotation, lo=1)
-    nr = v.integer("num_rotations", num_rotations, lo=1)
-    method = v.choice("method", method, TSA_METHODS)
-    factor = v.integer("resample_factor", resample_factor, lo=1)
-    angle_model = v.choice("angle_model", angle_model, ANGLE_MODELS)
-    t0 = v.real("t0", t0)
-    plan = _plan(x.size, fs, t0, pulse_times, ppr, nr)
-    n = _samples_per_segment(plan, fs, samples_per_rotation, factor)
+    fs = c.sampling_rate("fs", fs, x.size)
+    ppr = c.count("pulses_per_rotation", pulses_per_rotation, lo=1)
+    nr = c.count("num_rotations", num_rotations, lo=1)
+    method = c.choice("method", method, TSA_METHODS)
+    factor = c.count("resample_factor", resample_factor, lo=1)
+    angle_model = c.choice("angle_model", angle_model, ANGLE_MODELS)
+    t0 = c.time_origin(t0, fs)
+    plan = _plan(x.size, fs, t0, pulse_times, ppr, nr, max_memory)
+    # The "fft" method holds one segment's spectra at a time, the others every row.
+    rows = 1 if method == "fft" else None
+    n = _samples_per_segment(plan, fs, samples_per_rotation, factor, max_memory, "tsa", rows)
     if method == "fft":
         ta = _fft_average(x, fs, t0, plan.segment_bounds(), n)
     else:

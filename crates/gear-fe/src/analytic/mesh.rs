@@ -165,10 +165,10 @@ impl AnalyticMesh {
                 .map(|&k| self.teeth_of_pair(k)[1])
                 .collect(),
             pair_index,
-            pair_stiffness: vec![0.0; npos * ncol],
-            load_sharing: vec![0.0; npos * ncol],
-            contact_s: vec![f64::NAN; npos * ncol],
-            contact_point: vec![[f64::NAN; 2]; npos * ncol],
+            pair_stiffness: table(npos * ncol, 0.0)?,
+            load_sharing: table(npos * ncol, 0.0)?,
+            contact_s: table(npos * ncol, f64::NAN)?,
+            contact_point: table(npos * ncol, [f64::NAN; 2])?,
         };
         for (p, (&theta, &(lo, hi))) in angles.iter().zip(&ranges).enumerate() {
             let mut total = 0.0;
@@ -250,4 +250,19 @@ pub fn check_tables(what: &str, positions: usize, pairs: usize) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+/// A table of `cells` copies of `fill`, allocated fallibly: running out of memory (the
+/// estimate of [`check_tables`] passed, but other allocations hold the rest) is an
+/// error the caller sees, not an abort of the process.
+pub fn table<T: Clone>(cells: usize, fill: T) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(cells).map_err(|_| {
+        StiffnessError::Resource(format!(
+            "a stiffness table of {cells} cells could not be allocated: use fewer positions \
+             or fewer cycles"
+        ))
+    })?;
+    v.resize(cells, fill);
+    Ok(v)
 }

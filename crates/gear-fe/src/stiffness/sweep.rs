@@ -163,6 +163,11 @@ fn check_tables(positions: usize, pairs: usize) -> FeResult<()> {
         .map_err(|e| FeError::Resource(e.to_string()))
 }
 
+/// A (position, tooth pair) table, allocated fallibly.
+fn table<T: Clone>(cells: usize, fill: T) -> FeResult<Vec<T>> {
+    crate::analytic::mesh::table(cells, fill).map_err(|e| FeError::Resource(e.to_string()))
+}
+
 /// Margin (in base pitches) of the theoretical path within which extended contact
 /// under load is looked for. Contact beyond it is detected and refused (see
 /// [`PairModel::position`]).
@@ -467,14 +472,14 @@ impl PairModel {
                 r
             })
             .collect::<FeResult<_>>()?;
-        Ok(self.assemble(
+        self.assemble(
             pair,
             torque,
             angles,
             hub,
             &results,
             t0.elapsed().as_secs_f64(),
-        ))
+        )
     }
 
     fn assemble(
@@ -485,7 +490,7 @@ impl PairModel {
         hub: Hub,
         results: &[PositionResult],
         seconds: f64,
-    ) -> FeMeshCurve {
+    ) -> FeResult<FeMeshCurve> {
         let rb = base_radius(pair, hub);
         let ks: Vec<i64> = {
             let mut v: Vec<i64> = results
@@ -506,12 +511,12 @@ impl PairModel {
             driver_tooth: ks.iter().map(|k| k.rem_euclid(z1) as u32).collect(),
             driven_tooth: ks.iter().map(|k| k.rem_euclid(z2) as u32).collect(),
             pair_index: ks.clone(),
-            load_sharing: vec![0.0; np * nk],
-            contact_force: vec![0.0; np * nk],
-            contact_point: vec![[f64::NAN; 2]; np * nk],
-            max_pressure: vec![0.0; np * nk],
-            contact_width: vec![0.0; np * nk],
-            corner_contact: vec![0; np * nk],
+            load_sharing: table(np * nk, 0.0)?,
+            contact_force: table(np * nk, 0.0)?,
+            contact_point: table(np * nk, [f64::NAN; 2])?,
+            max_pressure: table(np * nk, 0.0)?,
+            contact_width: table(np * nk, 0.0)?,
+            corner_contact: table(np * nk, 0)?,
             crack_min_opening: [vec![f64::NAN; np], vec![f64::NAN; np]],
             seconds,
             ..Default::default()
@@ -527,7 +532,7 @@ impl PairModel {
             c.strips.push(r.strips as u32);
             let total: f64 = r.zones.iter().map(|z| z.force).sum();
             for z in &r.zones {
-                let col = ks.iter().position(|&k| k == z.k).expect("listed");
+                let col = ks.binary_search(&z.k).expect("listed");
                 let i = p * nk + col;
                 c.load_sharing[i] = z.force / total;
                 c.contact_force[i] = z.force;
@@ -540,7 +545,7 @@ impl PairModel {
                 c.crack_min_opening[b][p] = r.crack_min_opening[b];
             }
         }
-        c
+        Ok(c)
     }
 }
 
