@@ -146,7 +146,14 @@ def solve_modes(
             f"{len(mass)} DOFs for {n_planets} planets and {extra_rotations} extra rotations"
         )
     w = float(carrier_speed)
-    k = stiffness - w * w * centripetal
+    with np.errstate(over="ignore", invalid="ignore"):
+        k = stiffness - w * w * centripetal
+        finite = bool(np.isfinite(k).all() and np.isfinite(w * gyroscopic).all())
+    if not finite:
+        raise InputError(
+            f"carrier_speed = {w:.6g}: the centripetal and gyroscopic terms (W^2 K_W, W G) "
+            "overflow; give a carrier speed of a physical size (rad/s)"
+        )
     if w == 0.0:
         try:
             lam, vec = scipy.linalg.eigh(k, np.diag(mass))

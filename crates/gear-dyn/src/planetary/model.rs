@@ -279,7 +279,7 @@ impl PlanetarySystem {
                 w
             }
             CarrierFrame::Nominal { speed: None } => {
-                p.load.balancing_speed(p.input_torque * ratio(p))?
+                p.load.balancing_speed(p.input_torque, ratio(p))?
             }
             CarrierFrame::Solution => 0.0,
         };

@@ -115,11 +115,14 @@ impl LoadLaw {
         })
     }
 
-    /// The speed ω ≥ 0 at which T(ω) = `target`.
-    pub fn balancing_speed(&self, target: f64) -> Result<f64> {
+    /// The speed ω ≥ 0 at which T(ω) balances `input_torque` through the speed
+    /// `ratio` (output torque = ratio × input torque). A load that cannot balance it is
+    /// reported on `input_torque`, the parameter the user gave.
+    pub fn balancing_speed(&self, input_torque: f64, ratio: f64) -> Result<f64> {
+        let target = input_torque * ratio;
         let none = |why: String| DynError::InvalidParameter {
-            param: "load",
-            value: target,
+            param: "input_torque",
+            value: input_torque,
             valid: why,
         };
         match self {

@@ -67,8 +67,9 @@ impl PlanetarySystem {
     /// Carrier speed (rad/s) at which the load balances the input: T_out(Ω) =
     /// (1 + Zr/Zs) Tin (nothing else dissipates power in a rigid rotation).
     pub fn steady_speed(&self) -> Result<f64> {
-        let target = self.ratio() * self.params.input_torque;
-        self.params.load.balancing_speed(target)
+        self.params
+            .load
+            .balancing_speed(self.params.input_torque, self.ratio())
     }
 
     /// Steady running at [`Self::steady_speed`], carrier at `angle`.
