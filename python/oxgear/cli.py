@@ -26,11 +26,22 @@ def _cache(args):
     return False if args.no_cache else args.cache
 
 
+def _study_file(path: str):
+    from .errors import InputError
+    from .study import StudyConfig
+
+    try:
+        return StudyConfig.from_toml(path)
+    except UnicodeDecodeError as e:
+        msg = f"{path}: not UTF-8 text ({e.reason} at byte {e.start}); save the study as UTF-8"
+        raise InputError(msg) from None
+
+
 def _config(args):
     from .study import StudyConfig
     from .study.config import parse_override
 
-    cfg = StudyConfig.default() if args.study is None else StudyConfig.from_toml(args.study)
+    cfg = StudyConfig.default() if args.study is None else _study_file(args.study)
     if args.set:
         cfg = cfg.with_values(dict(parse_override(s) for s in args.set))
     return cfg
@@ -117,9 +128,13 @@ def _stiffness(args) -> int:
 
 
 def _report(args) -> int:
+    from .errors import InputError
     from .study import render_folder
 
-    path = render_folder(args.folder)
+    try:
+        path = render_folder(args.folder)
+    except OSError as e:  # e.g. a read-only folder: one line, like every input error
+        raise InputError(f"{args.folder}: cannot render its report ({e})") from None
     if not args.quiet:
         print(f"report written to {path}")
     return 0

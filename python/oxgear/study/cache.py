@@ -11,8 +11,13 @@ and commits it with one ``rename``; a rename onto an existing entry fails, so wh
 two writers race (two sweep workers computing the same healthy curve) the first
 commit wins and the other discards its identical copy. Readers only ever see
 complete entries; a crash leaves at most a ``.tmp-*`` folder, never a partial entry.
-An entry that cannot be read back (e.g. files lost in a power cut after the rename)
-is moved aside and computed again.
+An entry is trusted only if it reads back exactly as written: its manifest holds the
+SHA-256 of every file and :func:`oxgear.study.store.load_outputs` checks them, the
+folder's listing (no symbolic links, no unexpected files) and every array. An entry
+that fails (files lost in a power cut after the rename, a hand edit, a truncated or
+planted file) is moved aside with one line on the ``oxgear.study.cache`` logger
+(stderr unless logging is configured) naming the stage, the key and the reason, and
+computed again. Output folders get copies of the entries, never links into the cache.
 """
 
 from __future__ import annotations
@@ -22,6 +27,7 @@ import functools
 import hashlib
 import importlib.util
 import json
+import logging
 import os
 import shutil
 import uuid
@@ -31,6 +37,8 @@ from typing import Any
 from .store import MANIFEST, load_outputs, save_outputs
 
 __all__ = ["Cache", "code_fingerprint", "default_cache_dir", "unit_key"]
+
+log = logging.getLogger(__name__)
 
 
 def default_cache_dir() -> Path:
@@ -81,17 +89,22 @@ class Cache:
         return self.root / stage / key[:2] / key
 
     def load(self, stage: str, key: str) -> dict | None:
-        """The outputs of an entry, or None when it is absent (or unreadable, in which
+        """The outputs of an entry, or None when it is absent (or rejected, in which
         case it is moved aside so that a fresh computation can take its place)."""
         folder = self.folder(stage, key)
-        if not (folder / MANIFEST).is_file():
+        if not (folder / MANIFEST).exists() and not (folder / MANIFEST).is_symlink():
             return None
         try:
             outputs, manifest = load_outputs(folder)
-        except Exception:  # a damaged entry (disk error, hand edits): recompute
-            self._move_aside(folder)
-            return None
-        if manifest.get("key") != key:
+            if manifest.get("key") != key or manifest.get("stage") != stage:
+                raise ValueError("its manifest names another entry")
+        # Whatever is wrong with an entry (disk error, hand edit, planted file), the
+        # cure is the same: recompute it. load_outputs closes what it opened.
+        except Exception as e:
+            reason = " ".join(str(e).split()) or type(e).__name__
+            log.warning(
+                "oxgear: cache entry %s/%s rejected and computed again: %s", stage, key, reason
+            )
             self._move_aside(folder)
             return None
         return outputs
