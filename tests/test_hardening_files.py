@@ -75,7 +75,7 @@ def _siblings(out: Path) -> list[str]:
     return sorted(p.name for p in out.parent.iterdir() if p.name.startswith(f".{out.name}."))
 
 
-# -- 1. output folders -------------------------------------------------------------------
+# -- output folders -------------------------------------------------------------------
 
 
 def test_a_folder_with_someone_elses_results_json_is_refused_and_kept(tmp_path):
@@ -218,7 +218,7 @@ def test_a_failed_run_leaves_no_staging_folder(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c"]
 
 
-# -- 2. the cache verifies what it serves --------------------------------------------------
+# -- the cache verifies what it serves --------------------------------------------------
 
 
 def _rewrite_npz_with_nan(path: Path) -> None:
@@ -314,7 +314,7 @@ def test_rejected_entries_and_files_leave_no_open_handles(tmp_path):
         gc.enable()
 
 
-# -- 3. the manifest is data -------------------------------------------------------------
+# -- the manifest is data -------------------------------------------------------------
 
 
 def _edit_manifest(folder: Path, edit) -> None:
@@ -476,7 +476,7 @@ def test_report_on_edited_data_says_which_file_changed(tiny_folder, capsys):
     assert "values.json changed since it was written" in line
 
 
-# -- 4. result files ---------------------------------------------------------------------
+# -- result files ---------------------------------------------------------------------
 
 
 def _npz(path: Path, header, **arrays) -> Path:
@@ -579,11 +579,11 @@ def test_contact_points_of_pairs_out_of_contact_stay_nan(tmp_path):
     back = ox.MeshStiffness.load(k.save(tmp_path / "k.npz"))
     assert back == k
     assert np.isnan(back.contact_point).sum() == np.isnan(k.contact_point).sum()
-    assert "contact_point" in ox.MeshStiffness._nan_fields()
-    assert ox.MeshStiffness._nan_fields() == {"contact_point"}
+    assert "contact_point" in ox.MeshStiffness.NAN_FIELDS
+    assert ox.MeshStiffness.NAN_FIELDS == {"contact_point"}
 
 
-# -- 5. study files that are not UTF-8 -----------------------------------------------------
+# -- study files that are not UTF-8
 
 
 @pytest.mark.parametrize("command", [["config"], ["run", "--out", "o"]])
@@ -597,7 +597,7 @@ def test_a_study_file_that_is_not_utf8_is_one_line(tmp_path, capsys, command, mo
     assert not (tmp_path / "o").exists()
 
 
-# -- 6. permissions of atomic writes -------------------------------------------------------
+# -- permissions of atomic writes -------------------------------------------------------
 
 
 @pytest.mark.parametrize(("umask", "mode"), [(0o022, 0o644), (0o027, 0o640), (0o077, 0o600)])

@@ -26,22 +26,11 @@ def _cache(args):
     return False if args.no_cache else args.cache
 
 
-def _study_file(path: str):
-    from .errors import InputError
-    from .study import StudyConfig
-
-    try:
-        return StudyConfig.from_toml(path)
-    except UnicodeDecodeError as e:
-        msg = f"{path}: not UTF-8 text ({e.reason} at byte {e.start}); save the study as UTF-8"
-        raise InputError(msg) from None
-
-
 def _config(args):
     from .study import StudyConfig
     from .study.config import parse_override
 
-    cfg = StudyConfig.default() if args.study is None else _study_file(args.study)
+    cfg = StudyConfig.default() if args.study is None else StudyConfig.from_toml(args.study)
     if args.set:
         cfg = cfg.with_values(dict(parse_override(s) for s in args.set))
     return cfg

@@ -81,15 +81,6 @@ def _jsonable(x: Any) -> Any:
     return x
 
 
-# Array fields that may hold NaN, for classes that do not say so themselves in
-# ``NAN_FIELDS`` (keyed by "module.qualname"): a tooth pair out of contact has no
-# contact point; a planet or sun revolution not fully seen by the sensor leaves NaN
-# samples in the separated averages.
-_KNOWN_NAN_FIELDS = {
-    "oxgear.stiffness.MeshStiffness": frozenset({"contact_point"}),
-    "oxgear.diagnostics.planetary.Separation": frozenset({"planets", "sun"}),
-}
-
 # What a damaged or crafted file can make the zip/npy readers raise.
 _READ_ERRORS = (
     OSError,
@@ -285,15 +276,10 @@ class Result:
         return fields
 
     @classmethod
-    def _nan_fields(cls) -> frozenset[str]:
-        known = (_KNOWN_NAN_FIELDS.get(f"{c.__module__}.{c.__qualname__}") for c in cls.__mro__)
-        return cls.NAN_FIELDS.union(*(k for k in known if k))
-
-    @classmethod
     def _check_arrays(cls, path: Path, arrays: dict[str, np.ndarray]) -> None:
         """Dimensions as in SCHEMA, one size per dimension name, finite values."""
         sizes: dict[str, tuple[int, str]] = {}
-        nan_ok = cls._nan_fields()
+        nan_ok = cls.NAN_FIELDS
         for name, a in arrays.items():
             dims = cls.SCHEMA[name][0]
             if a.dtype.kind not in "biufc":

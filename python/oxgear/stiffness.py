@@ -73,6 +73,8 @@ class MeshStiffness(Result):
     not in contact (there is no point to give); every other array is finite.
     """
 
+    #: A tooth pair out of contact has no contact point.
+    NAN_FIELDS = frozenset({"contact_point"})
     SCHEMA = {
         "angle": (("position",), "rad", "driver rotation from the pitch-point position"),
         "torsional": (("position",), "N*m/rad", "torsional mesh stiffness at the driver hub"),

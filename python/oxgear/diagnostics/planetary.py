@@ -84,6 +84,8 @@ class Separation(Result):
     each relative to the carrier, at ``samples_per_tooth`` samples per tooth; NaN
     where no window reached (see ``coverage``)."""
 
+    #: Samples of a revolution no window reached are NaN.
+    NAN_FIELDS = frozenset({"planets", "sun"})
     SCHEMA = {
         "planets": (("planet", "planet_sample"), "1", "average of each planet's revolution"),
         "sun": (("sun_sample",), "1", "average of the sun's revolution"),

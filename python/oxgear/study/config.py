@@ -418,6 +418,11 @@ class StudyConfig:
             text = path.read_text(encoding="utf-8")
         except OSError as e:
             raise InputError(f"{path}: cannot be read ({e.strerror or e})") from None
+        except UnicodeDecodeError as e:
+            raise InputError(
+                f"{path}: not UTF-8 text (byte {e.object[e.start]:#04x} at offset {e.start}); "
+                "a study file is TOML, which is UTF-8"
+            ) from None
         return cls.from_toml_text(text, source=str(path))
 
     @classmethod
