@@ -147,17 +147,9 @@ def test_a_load_that_cannot_balance_names_the_input_torque():
 
 
 def test_a_carrier_speed_whose_terms_overflow_is_refused():
-    c20 = np.cos(np.radians(20.0))
-    lumped = ox.dynamics.LumpedPlanetary(
-        n_planets=3,
-        mass=dict(sun=0.4, ring=2.35, carrier=5.43, planet=0.66),
-        inertia_over_r2=dict(sun=0.39, ring=3.0, carrier=6.29, planet=0.61),
-        base_radius=dict(sun=0.1 * c20, ring=0.26 * c20, carrier=0.18, planet=0.08 * c20),
-        bearing_stiffness=dict(sun=1e8, ring=1e8, carrier=1e8, planet=1e8),
-        torsional_stiffness=dict(sun=0.0, ring=1e9, carrier=1e9),
-        mesh_stiffness=dict(sun=5e8, ring=5e8),
-        pressure_angle_deg=dict(sun=20.0, ring=20.0),
-    )
+    from test_planetary_modes import model
+
+    lumped = model(3)
     assert np.all(np.isfinite(lumped.modes(carrier_speed=100.0).frequencies_hz))
     with pytest.raises(ox.InputError, match=r"carrier_speed = 1e\+300: .* overflow"):
         lumped.modes(carrier_speed=1e300)

@@ -8,35 +8,10 @@
 
 use thiserror::Error;
 
-/// A number as C's `%.6g` prints it (six significant digits, exponent form outside
-/// [1e-4, 1e6)): Rust's `{}` writes every decimal digit, so a subnormal would fill
-/// hundreds of characters of an error message.
-pub fn g6(v: f64) -> String {
-    let a = v.abs();
-    if !v.is_finite() || v == 0.0 {
-        return format!("{v}");
-    }
-    let trim = |s: String| -> String {
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    };
-    if (1e-4..1e6).contains(&a) {
-        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
-        trim(format!("{v:.decimals$}"))
-    } else {
-        let s = format!("{v:.5e}");
-        let (mantissa, exponent) = s.split_once('e').expect("exponent form");
-        format!("{}e{exponent}", trim(mantissa.to_string()))
-    }
-}
-
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ModelError {
     /// A model parameter outside its valid range.
-    #[error("{param} = {}: {valid}", g6(*.value))]
+    #[error("{param} = {value}: {valid}")]
     InvalidParameter {
         param: String,
         value: f64,
@@ -73,7 +48,7 @@ pub(crate) fn check_non_negative(param: &str, value: f64) -> Result<f64, ModelEr
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum DynError {
     /// A parameter outside its valid range.
-    #[error("{param} = {}: {valid}", g6(*.value))]
+    #[error("{param} = {value}: {valid}")]
     InvalidParameter {
         param: &'static str,
         value: f64,
