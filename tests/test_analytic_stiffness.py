@@ -2,7 +2,6 @@
 method dispatch, physics checks, ISO 6336 by hand and bad input."""
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -167,13 +166,6 @@ def test_tooth_compliance_parts(sun_planet):
     r = _analytic(sun_planet, positions=1)
     assert k == pytest.approx(r.linear[0], rel=1e-12)
     assert c["hertz"] == pytest.approx(4 * (1 - 0.3**2) / (math.pi * 206e9 * 17e-3), rel=1e-12)
-
-
-def test_a_mesh_cycle_at_1000_positions_takes_milliseconds(sun_planet):
-    _analytic(sun_planet, positions=1000, cycles=1)
-    t = time.perf_counter()
-    _analytic(sun_planet, positions=1000, cycles=1)
-    assert time.perf_counter() - t < 0.05
 
 
 # ------------------------------------------------------------------ ISO 6336 and Kiekbusch

@@ -2,7 +2,8 @@
 or inf returned for extreme but valid inputs, and an oxgear error naming the
 parameter (never a raw numpy / scipy exception) for bad ones."""
 
-import time
+import contextlib
+import tracemalloc
 import types
 
 import numpy as np
@@ -25,6 +26,24 @@ ORDERS = types.SimpleNamespace(
 SPEED = np.full(1001, 2 * np.pi * 10.0)
 
 
+#: What a refusal may allocate (NumPy reports its buffers to tracemalloc): the inputs
+#: here are a few tens of KiB, a refused request gigabytes.
+_REFUSAL_BYTES = 4 << 20
+
+
+@contextlib.contextmanager
+def _peak_memory():
+    """Yields a function giving the peak traced allocation (bytes) of the block: a
+    refusal "before any allocation" is bounded by memory, not by seconds."""
+    tracemalloc.start()
+    peak = [0]
+    try:
+        yield lambda: peak[0]
+    finally:
+        peak[0] = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+
+
 def _refused(cls, name, fn, *args, **kwargs):
     """Calls fn and checks it raises cls naming the parameter ``name``."""
     with pytest.raises(cls) as info:
@@ -37,11 +56,17 @@ def _refused(cls, name, fn, *args, **kwargs):
 
 
 def test_tsa_refuses_a_huge_samples_per_rotation_on_its_memory_estimate():
-    t = time.perf_counter()
-    msg = _refused(
-        ResourceError, "samples_per_rotation", dx.tsa, X_T, FS, PULSES, samples_per_rotation=10**9
-    )
-    assert "max_memory" in msg and time.perf_counter() - t < 5
+    with _peak_memory() as peak:
+        msg = _refused(
+            ResourceError,
+            "samples_per_rotation",
+            dx.tsa,
+            X_T,
+            FS,
+            PULSES,
+            samples_per_rotation=10**9,
+        )
+    assert "max_memory" in msg and peak() < _REFUSAL_BYTES
     _refused(ResourceError, "max_memory", dx.tsa, X_T, FS, PULSES, max_memory=1e3)
     assert dx.tsa(X_T, FS, PULSES, max_memory=1e8).ta.size == 512
 
@@ -78,19 +103,21 @@ def test_a_scalar_pulse_period_too_small_to_count_is_refused():
 
 def test_sideband_levels_refuses_a_count_that_cannot_fit_before_allocating():
     x = np.cos(99 * np.arange(4096) * 2 * np.pi / 4096)
-    t = time.perf_counter()
-    # No memory makes 2**32 sidebands 3 orders apart fit in (0, 2048]: an input error.
-    _refused(InputError, "num_sidebands", dx.sideband_levels, x, 99, 3, 2**32)
-    # With a spacing small enough to pass the range check, the estimate refuses it.
-    _refused(ResourceError, "sideband_levels", dx.sideband_levels, x, 99, 1e-12, 2**32)
-    assert time.perf_counter() - t < 5
+    with _peak_memory() as peak:
+        # No memory makes 2**32 sidebands 3 orders apart fit in (0, 2048]: an input error.
+        _refused(InputError, "num_sidebands", dx.sideband_levels, x, 99, 3, 2**32)
+        # With a spacing small enough to pass the range check, the estimate refuses it.
+        _refused(ResourceError, "sideband_levels", dx.sideband_levels, x, 99, 1e-12, 2**32)
+    assert peak() < _REFUSAL_BYTES
 
 
 def test_stft_is_estimated_before_its_window_and_transform_are_built():
     x = RNG.normal(size=2**16)
-    t = time.perf_counter()
-    msg = _refused(ResourceError, "max_memory", dx.stft, x, 1.0, nperseg=2**16, hop=1)
-    assert "stft needs about" in msg and time.perf_counter() - t < 5
+    with _peak_memory() as peak:
+        msg = _refused(ResourceError, "max_memory", dx.stft, x, 1.0, nperseg=2**16, hop=1)
+    # Neither the window nor the transform was built: a 2**16-point window alone is
+    # 512 KiB, the transform terabytes.
+    assert "stft needs about" in msg and peak() < 256 * 1024
 
 
 def test_fault_orders_refuses_a_huge_sideband_grid():

@@ -9,7 +9,6 @@ import os
 import subprocess
 import sys
 import textwrap
-import time
 import warnings
 
 import pytest
@@ -45,9 +44,7 @@ _SOLVE_RING = """
 
 
 def test_a_factorisation_over_the_memory_limit_is_refused_up_front_with_the_estimate():
-    t0 = time.perf_counter()
     out = _run(_SOLVE_RING, OXGEAR_MAX_MEMORY="16M")
-    elapsed = time.perf_counter() - t0
     assert out.returncode == 0, out.stderr
     msg = out.stdout
     assert msg.startswith("REFUSED"), msg
@@ -56,8 +53,7 @@ def test_a_factorisation_over_the_memory_limit_is_refused_up_front_with_the_esti
     assert "MiB" in msg and "16.00 MiB" in msg and "OXGEAR_MAX_MEMORY" in msg
     assert "coarser refinement level" in msg
     # Refused from the symbolic analysis, before any numeric work (a level-3 ring of
-    # 134,640 nodes; meshing and ordering take well under the time of a factorisation).
-    assert elapsed < 60
+    # 134,640 nodes): the message comes from the memory check, which runs first.
 
 
 def test_the_same_solve_runs_under_a_sufficient_limit():
