@@ -102,3 +102,11 @@ def _short(value, limit: int = 80) -> str:
     by mistake must not fill the message)."""
     r = repr(value)
     return r if len(r) <= limit else r[: limit - 3] + "..."
+
+
+def flag(name: str, value) -> bool:
+    """True or False (a Python or NumPy bool): a number, a string or an array is
+    refused rather than read for its truth value."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InputError(f"{name} = {_short(value)}: must be True or False")
+    return bool(value)

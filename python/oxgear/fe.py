@@ -101,7 +101,16 @@ class GearMesh:
             v.choice("detail", detail, ("all",))
             all_teeth = True
         elif detail is not None:
-            teeth = [v.integer("detail tooth", t, lo=0, hi=gear.teeth - 1) for t in detail]
+            if isinstance(detail, np.ndarray) and detail.ndim != 1:
+                raise InputError(f"detail: must be 1-dimensional, got shape {detail.shape}")
+            try:
+                items = list(detail)
+            except TypeError:
+                raise InputError(
+                    f"detail = {detail!r}: must be None, 'all' or an iterable of tooth indices"
+                ) from None
+            teeth = [v.integer("detail tooth", t, lo=0, hi=gear.teeth - 1) for t in items]
+        quarter_point = v.flag("quarter_point", quarter_point)
         crack_arg = None
         if crack is not None:
             if not isinstance(crack, Crack):
@@ -127,7 +136,7 @@ class GearMesh:
             all_teeth,
             teeth,
             crack_arg,
-            bool(quarter_point),
+            quarter_point,
             pins_arg,
             v.optional_positive("transition_depth", transition_depth),
         )
@@ -227,11 +236,28 @@ class GearMesh:
         f = v.finite_array("forces", forces, ndim=2)
         if f.shape[1] != 3:
             raise InputError(f"forces: must have shape (k, 3) (node, fx, fy), got {f.shape}")
+        nodes = f[:, 0]
+        bad = (nodes < 0) | (nodes >= self.n_nodes) | (nodes != np.round(nodes))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise InputError(
+                f"forces[{i}, 0] = {nodes[i]:.6g}: must be a node index, an integer in "
+                f"[0, {self.n_nodes})"
+            )
         mat = self.gear.material if material is None else material
-        t = self.gear.face_width if thickness is None else v.positive("thickness", thickness)
+        if not isinstance(mat, Material):
+            raise InputError(f"material = {v._short(mat)}: must be an oxgear.Material")
+        # Thickness range: from a micrometre (thinner is no gear) to 10 m (no gear face
+        # is wider); a thickness of 1e300 m overflows the stiffness matrix.
+        t = (
+            self.gear.face_width
+            if thickness is None
+            else v.real("thickness", thickness, lo=1e-6, hi=10.0)
+        )
+        plane_strain = v.flag("plane_strain", plane_strain)
         k = None if pin_stiffness is None else v.positive("pin_stiffness", pin_stiffness)
         out = _oxgear.solve_static(
-            self._core, f, mat.youngs_modulus, mat.poisson_ratio, t, bool(plane_strain), support, k
+            self._core, f, mat.youngs_modulus, mat.poisson_ratio, t, plane_strain, support, k
         )
         return StaticSolution(
             mesh=self,

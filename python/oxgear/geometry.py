@@ -22,7 +22,7 @@ import numpy as np
 
 from . import _oxgear
 from . import _validate as v
-from .errors import InputError
+from .errors import AssemblyError, InputError
 
 __all__ = [
     "STEEL",
@@ -89,6 +89,10 @@ class TipRelief:
         object.__setattr__(self, "length", v.positive("tip_relief.length", self.length))
 
 
+#: Valid module range (m) of :class:`Gear` (see the comment where it is checked).
+MODULE_RANGE = (1e-5, 1.0)
+
+
 def _rebuild(cls, kwargs):
     return cls(**kwargs)
 
@@ -153,7 +157,9 @@ class Gear:
         tip_relief: TipRelief | tuple[float, float] | None = None,
     ):
         teeth = v.integer("teeth", teeth, lo=1, hi=100_000)
-        module = v.positive("module", module)
+        # Module range: 10 µm (below any micro-gear) to 1 m (ten times the largest
+        # industrial gear modules); beyond it the radii overflow or lose all precision.
+        module = v.real("module", module, lo=MODULE_RANGE[0], hi=MODULE_RANGE[1])
         if not isinstance(internal, (bool, np.bool_)):
             raise InputError(f"internal = {internal!r}: must be True or False")
         material = STEEL if material is None else material
@@ -263,7 +269,18 @@ class Gear:
 
     def tooth_thickness_at(self, radius: float) -> float:
         """Circular tooth thickness (arc, m) of the involute at ``radius``."""
-        return self._core.tooth_thickness_at(v.positive("radius", radius))
+        # The involute exists from the base circle outwards and the tooth ends at the
+        # tip (external) or the root (internal) circle: outside there is no thickness.
+        lo = max(self.base_radius, self.tip_radius if self.internal else 0.0)
+        hi = self.root_radius if self.internal else self.tip_radius
+        r = v.real("radius", radius)
+        if not lo <= r <= hi:
+            raise InputError(
+                f"radius = {r:.6g} m: must lie on the involute flank, in "
+                f"[{lo:.6g}, {hi:.6g}] m (base or tip circle to "
+                f"{'root' if self.internal else 'tip'} circle)"
+            )
+        return self._core.tooth_thickness_at(r)
 
     def outline(self, spacing: float | None = None) -> np.ndarray:
         """Closed outline of all teeth, counter-clockwise, shape (n, 2), in metres.
@@ -430,7 +447,20 @@ class GearPair:
 
     def backlash_at(self, center_distance: float) -> float:
         """Circumferential backlash (m) if the pair ran at ``center_distance``."""
-        return self._core.backlash_at(v.positive("center_distance", center_distance))
+        rb1, rb2 = self.driver.base_radius, self.driven.base_radius
+        base_sum = abs(rb1 - rb2) if self.internal else rb1 + rb2
+        # Below the sum (difference) of the base radii there is no operating pressure
+        # angle; at twice the standard distance the operating pitch circles lie far
+        # outside the teeth, which no longer mesh.
+        hi = max(2.0 * self.standard_center_distance, 1.5 * self.center_distance)
+        a = v.real("center_distance", center_distance)
+        if not base_sum <= a <= hi:
+            raise InputError(
+                f"center_distance = {a:.6g} m: must be in [{base_sum:.6g}, {hi:.6g}] m "
+                "(from the base-radius sum, where the operating pressure angle is zero, to "
+                "twice the standard centre distance)"
+            )
+        return self._core.backlash_at(a)
 
     @property
     def path_of_contact(self) -> tuple[float, float]:
@@ -584,7 +614,15 @@ class PlanetarySet:
             ]
         self.sun, self.planet, self.ring = sun, planet, ring
         self._angles_arg = planet_angles_deg if angles is None else tuple(angles)
-        self._core = _oxgear.PlanetarySet(sun._core, planet._core, ring._core, n, angles)
+        try:
+            self._core = _oxgear.PlanetarySet(sun._core, planet._core, ring._core, n, angles)
+        except AssemblyError as e:
+            if angles is None:
+                raise
+            # The angles the caller gave are what cannot be assembled: say so.
+            raise AssemblyError(
+                f"planet_angles_deg = {v._short([float(f'{a:.6g}') for a in angles])}: {e}"
+            ) from None
         self.sun_planet = GearPair._from_core(sun, planet, self._core.sun_planet)
         self.planet_ring = GearPair._from_core(planet, ring, self._core.planet_ring)
 
@@ -609,7 +647,10 @@ class PlanetarySet:
 
     def speed_ratio(self, input: str = "sun", output: str = "carrier") -> float:
         """ω_input / ω_output with the third central member held (Willis)."""
-        return self._core.speed_ratio(input, output)
+        members = ("sun", "ring", "carrier")
+        return self._core.speed_ratio(
+            v.choice("input", input, members), v.choice("output", output, members)
+        )
 
     def orders(self) -> CharacteristicOrders:
         """Characteristic orders per carrier revolution with the ring held."""

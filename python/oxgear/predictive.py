@@ -25,6 +25,7 @@ overall stiffness seen from the sun hub, η the same from the carrier hub.
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -86,9 +87,17 @@ def carrier_arm_stiffness(
     planet pin (thesis eq. 3.34: K = 3EI/l with the tip deflection δ = θ·l). The
     thesis's 2.16e6 N·m/rad corresponds to E = 200 GPa."""
     e = v.positive("youngs_modulus", youngs_modulus)
-    a = v.positive("side", side)
-    length = v.positive("length", length)
-    return 3.0 * e * (a**4 / 12.0) / length
+    # Arm dimensions from a micrometre to 10 m (side) and 100 m (length): no carrier is
+    # outside them, and a side of 1e300 m overflows the fourth power.
+    a = v.real("side", side, lo=1e-6, hi=10.0)
+    length = v.real("length", length, lo=1e-6, hi=100.0)
+    k = 3.0 * e * (a**4 / 12.0) / length
+    if not math.isfinite(k) or k <= 0.0:
+        raise InputError(
+            f"youngs_modulus = {e:.6g} Pa with side = {a:.6g} m and length = {length:.6g} m: "
+            f"the stiffness 3EI/l = {k:.6g} N*m/rad is not a positive finite number"
+        )
+    return k
 
 
 def branch_stiffness(
@@ -99,11 +108,27 @@ def branch_stiffness(
     seen from the sun hub (reducer) or the carrier hub (multiplier). Arrays
     broadcast."""
     v.choice("view", view, VIEWS)
+    if not isinstance(ratios, Ratios):
+        raise InputError(f"ratios = {v._short(ratios)}: must be an oxgear.predictive.Ratios")
     ksp = _positive_array("k_sun_planet", k_sun_planet)
     krp = _positive_array("k_ring_planet", k_ring_planet)
     kc = v.positive("k_carrier", k_carrier)
-    k_sun = 1.0 / (1.0 / ksp + ratios.u_sp**2 / krp + ratios.u_sc**2 / kc)
-    return k_sun * ratios.u_sc**2 if view == "carrier" else k_sun
+    try:
+        np.broadcast_shapes(ksp.shape, krp.shape)
+    except ValueError:
+        raise InputError(
+            f"k_sun_planet (shape {ksp.shape}) and k_ring_planet (shape {krp.shape}): "
+            "must broadcast together"
+        ) from None
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        k_sun = 1.0 / (1.0 / ksp + ratios.u_sp**2 / krp + ratios.u_sc**2 / kc)
+        out = k_sun * ratios.u_sc**2 if view == "carrier" else k_sun
+    if not np.all(np.isfinite(out) & (out > 0)):
+        raise InputError(
+            "k_sun_planet, k_ring_planet and k_carrier: a stiffness so small that its "
+            "compliance overflows (the branch stiffness is not a positive finite number)"
+        )
+    return out
 
 
 def overall_stiffness(
@@ -142,13 +167,15 @@ def overall_stiffness(
     """
     v.choice("view", view, VIEWS)
     v.choice("cracked_mesh", cracked_mesh, MESHES)
-    c = v.real("crack_coefficient", crack_coefficient, lo=0.0, hi=1.0, lo_open=True)
+    c = _coefficient("crack_coefficient", crack_coefficient)
     r = Ratios.of(ps)
     theta = (
         np.arange(72) * 2 * r.mesh_angle / 72
         if carrier_angle is None
         else v.finite_array("carrier_angle", carrier_angle, ndim=1)
     )
+    if theta.size == 0:
+        raise InputError("carrier_angle: is empty; give at least one carrier angle")
     if view == "carrier":
         theta = theta - 0.5 * r.mesh_angle
     sp = _periodic_curve("sun_planet", sun_planet, 2 * math.pi / ps.sun.teeth)
@@ -185,23 +212,52 @@ def square_wave_sensitivity(
     view) and the healthy overall stiffnesses."""
     v.choice("cracked_mesh", cracked_mesh, MESHES)
     n = v.integer("n_planets", n_planets, lo=1)
-    c = v.real("crack_coefficient", crack_coefficient, lo=0.0, hi=1.0, lo_open=True)
+    c = _coefficient("crack_coefficient", crack_coefficient)
+    pairs = [
+        _single_double(name, k)
+        for name, k in (("k_sun_planet", k_sun_planet), ("k_ring_planet", k_ring_planet))
+    ]
     out = {}
-    for zone, ksp, krp in zip(("single", "double"), k_sun_planet, k_ring_planet, strict=True):
+    for zone, ksp, krp in zip(("single", "double"), *pairs, strict=True):
         healthy = branch_stiffness(ksp, krp, k_carrier, ratios, view)
         if cracked_mesh == "sun_planet":
             cracked = branch_stiffness(c * ksp, krp, k_carrier, ratios, view)
         else:
             cracked = branch_stiffness(ksp, c * krp, k_carrier, ratios, view)
-        out[zone] = float((healthy - cracked) / (n * healthy))
-        out[f"overall_{zone}"] = float(n * healthy)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out[zone] = float((healthy - cracked) / (n * healthy))
+            out[f"overall_{zone}"] = float(n * healthy)
+        if not (math.isfinite(out[zone]) and math.isfinite(out[f"overall_{zone}"])):
+            raise InputError(
+                f"k_sun_planet, k_ring_planet and k_carrier ({zone} contact): give a "
+                "sensitivity that is not finite (a stiffness too small or too large)"
+            )
     return out
+
+
+def _coefficient(name: str, value) -> float:
+    """A crack coefficient in (0, 1], not subnormal (a stiffness scaled by it would be
+    subnormal too, and its compliance overflow)."""
+    return v.real(name, v.positive(name, value), hi=1.0)
+
+
+def _single_double(name: str, value) -> tuple[float, float]:
+    """The (single, double) contact values of a square-wave stiffness."""
+    a = _positive_array(name, value)
+    if a.shape != (2,):
+        raise InputError(
+            f"{name}: must be the two values (single, double) in N*m/rad, got shape {a.shape}"
+        )
+    return float(a[0]), float(a[1])
 
 
 def crack_sensitivity(coefficients: Sequence[float], **kwargs) -> dict[str, np.ndarray]:
     """:func:`square_wave_sensitivity` over a range of crack coefficients (the thesis
     sweeps C from 0.1 to 1): {"coefficient", "single", "double"} arrays."""
     cs = v.finite_array("coefficients", coefficients, ndim=1)
+    if cs.size and not np.all((cs > 0.0) & (cs <= 1.0)):
+        bad = cs[~((cs > 0.0) & (cs <= 1.0))][0]
+        raise InputError(f"coefficients: hold {bad:.6g}; every crack coefficient must be in (0, 1]")
     rows = [square_wave_sensitivity(crack_coefficient=float(c), **kwargs) for c in cs]
     return {
         "coefficient": cs,
@@ -212,8 +268,13 @@ def crack_sensitivity(coefficients: Sequence[float], **kwargs) -> dict[str, np.n
 
 def _positive_array(name: str, value) -> np.ndarray:
     a = v.finite_array(name, value)
-    if np.any(a <= 0):
-        raise InputError(f"{name}: stiffness values must be > 0 (min {a.min():.4g})")
+    if a.size == 0:
+        raise InputError(f"{name}: is empty; give at least one stiffness value")
+    if np.any(a < sys.float_info.min):
+        raise InputError(
+            f"{name}: stiffness values must be >= {sys.float_info.min!r} (> 0 and not "
+            f"subnormal, whose reciprocal overflows; min {a.min():.4g})"
+        )
     return a
 
 

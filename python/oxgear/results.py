@@ -25,6 +25,8 @@ along a shared dimension name) and a non-finite value are all an
 :class:`~oxgear.errors.InputError` naming the file. Only the fields a class lists in
 ``NAN_FIELDS`` may hold NaN (e.g. :attr:`oxgear.MeshStiffness.contact_point`, which
 has no point for a tooth pair out of contact); infinities are refused everywhere.
+A scalar field of the header must be finite too (``meta`` aside, and the fields a
+class lists in ``NAN_SCALAR_FIELDS``), and ``path`` must be a str or os.PathLike.
 """
 
 from __future__ import annotations
@@ -159,6 +161,22 @@ def _check_finite(path: Path, name: str, a: np.ndarray, nan_ok: bool) -> None:
         raise _bad(path, f"array {name!r} holds {int(bad.sum())} non-finite value(s) ({allowed})")
 
 
+def _has_nonfinite(x: Any) -> bool:
+    """Whether a JSON value (nested lists and dicts included) holds a NaN or inf."""
+    if isinstance(x, float):
+        return not math.isfinite(x)
+    if isinstance(x, dict):
+        return any(_has_nonfinite(v) for v in x.values())
+    if isinstance(x, list):
+        return any(_has_nonfinite(v) for v in x)
+    return False
+
+
+def _short(value, limit: int = 60) -> str:
+    r = repr(value)
+    return r if len(r) <= limit else r[: limit - 3] + "..."
+
+
 def _same_array(a, b) -> bool:
     if a is None or b is None:
         return a is None and b is None
@@ -173,6 +191,8 @@ class Result:
     #: Array fields that may hold NaN (say why where they are declared); every other
     #: float array must be finite for ``load`` to accept it.
     NAN_FIELDS: ClassVar[frozenset[str]] = frozenset()
+    #: Scalar (header) fields that may hold NaN or inf; every other must be finite.
+    NAN_SCALAR_FIELDS: ClassVar[frozenset[str]] = frozenset()
 
     # -- introspection ----------------------------------------------------------------
     @classmethod
@@ -248,6 +268,8 @@ class Result:
             disagree with ``SCHEMA`` or hold non-finite values (see the module
             docstring).
         """
+        if not isinstance(path, (str, os.PathLike)):
+            raise InputError(f"path = {_short(path)}: must be a str or os.PathLike file path")
         path = Path(path)
         header, stored = _read_npz(path, [f"a_{n}" for n in cls._array_fields()])
         fields = cls._header_fields(path, header)
@@ -273,6 +295,11 @@ class Result:
         unknown = set(fields) - set(cls._scalar_fields())
         if unknown:
             raise _bad(path, f"fields {sorted(unknown)} are not fields of {cls.__name__}")
+        for name, value in fields.items():
+            # JSON lets a file hold NaN and inf; save never writes them in a field (the
+            # free-form ``meta`` aside), so they mark a file written by something else.
+            if name not in cls.NAN_SCALAR_FIELDS and name != "meta" and _has_nonfinite(value):
+                raise _bad(path, f"field {name!r} holds a non-finite value (NaN or inf)")
         return fields
 
     @classmethod

@@ -400,7 +400,7 @@ pub fn solve_static<'py>(
             return Err(oxgear_err(
                 py,
                 "InputError",
-                format!("force node {n}: must be a node index in [0, {nn})"),
+                format!("forces: force node {n}: must be a node index in [0, {nn})"),
             ));
         }
         loads.force(n as u32, Vec2::new(r[1], r[2]));

@@ -53,6 +53,13 @@ def same_length(name_a: str, a: np.ndarray, name_b: str, b: np.ndarray) -> None:
 def positive_orders(name: str, orders, nyquist: float, resolution: float) -> np.ndarray:
     """A non-empty 1-D list of finite orders in [resolution, nyquist] (a record of R
     revolutions resolves orders 1/R apart: nothing below 1/R can be told from the mean)."""
+    is_bool = isinstance(orders, bool | np.bool_) or (
+        isinstance(orders, np.ndarray) and orders.dtype == bool
+    )
+    if is_bool or (
+        isinstance(orders, list | tuple) and any(isinstance(o, bool | np.bool_) for o in orders)
+    ):
+        raise InputError(f"{name} = {describe(orders)}: must be orders (numbers), not bool")
     o = np.atleast_1d(v.finite_array(name, orders))
     if o.ndim != 1 or o.size == 0:
         raise InputError(f"{name} = {orders!r}: must be a non-empty list of orders")
@@ -230,7 +237,7 @@ def pulse_times(
     if looks_like_waveform:
         raise TachoWaveformError(
             f"pulse_times: looks like a tachometer waveform ({a.size} values, "
-            f"{np.mean(d <= 0):.0%} of its steps not increasing; the signal has {x_size} "
+            f"{np.mean(d <= 0):.0%} of its steps not increasing; the signal x has {x_size} "
             f"samples), not pulse times: convert it with "
             f"oxgear.diagnostics.tacho_pulses(tacho, fs)"
         )

@@ -302,7 +302,8 @@ def gear_condition_metrics(
         "crest_factor": crest_factor(x),
     }
     if mesh_order is not None:
-        mesh = v.positive("mesh_order", mesh_order)
+        nyq = ob.nyquist_order(x.size, r)
+        mesh = float(c.positive_orders("mesh_order", mesh_order, nyq, 1 / r)[0])
         if difference is None:
             difference = tsa_difference(x, [mesh], revolutions=r)
         if regular is None:

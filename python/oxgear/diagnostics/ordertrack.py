@@ -87,8 +87,9 @@ def tacho_pulses(
     if not lo_p < level < hi_p:
         shown = np.ldexp(level, e) if threshold is None else threshold
         raise InputError(
-            f"threshold = {shown:.6g}: must lie inside the waveform's range "
-            f"({np.ldexp(lo_p, e):.6g}, {np.ldexp(hi_p, e):.6g})"
+            f"threshold = {shown:.6g}: must lie inside the range of the tacho waveform "
+            f"({np.ldexp(lo_p, e):.6g}, {np.ldexp(hi_p, e):.6g}; its 1st to 99th "
+            f"percentiles)"
         )
     high, low = level + 0.5 * hysteresis * span, level - 0.5 * hysteresis * span
     # Schmitt trigger without a loop over samples: every sample above the band sets
@@ -158,10 +159,11 @@ def speed_pulses(
         )
     # The pulses (and the interpolation's work arrays) before they are allocated.
     c.memory(
-        f"speed_pulses ({n_pulses:.6g} pulses)",
+        f"speed_pulses ({n_pulses:.6g} pulses: speed up to {w.max():.6g} rad/s over "
+        f"{(w.size - 1) / fs:.6g} s at pulses_per_rotation = {ppr})",
         n_pulses * 3 * 8,
         max_memory,
-        "fewer pulses_per_rotation or a shorter record",
+        "check the speed (rad/s), use fewer pulses_per_rotation or a shorter record",
     )
     levels = 2 * math.pi * np.arange(math.floor(n_pulses)) / ppr
     return t0 + np.interp(levels, angle, np.arange(w.size) / fs)
@@ -227,7 +229,7 @@ def _plan(x_size, fs, t0, pulse_times, ppr, rotations_per_segment, max_memory) -
     need = ppr * rotations_per_segment + 1
     if tp.size < need:
         raise InputError(
-            f"pulse_times: {tp.size} pulse(s) inside the signal [{t0:.6g}, {t_end:.6g}] s "
+            f"pulse_times: {tp.size} pulse(s) inside the signal x [{t0:.6g}, {t_end:.6g}] s "
             f"(its {x_size} samples at fs = {fs:.6g} Hz); one segment of "
             f"num_rotations = {rotations_per_segment} rotation(s) at pulses_per_rotation = "
             f"{ppr} needs {need}"

@@ -103,7 +103,17 @@ def statistics_table(
             f"signals = {c.describe(signals)}: needs a mapping of at least one named signal"
         )
     specs = [_row(r) for r in _rows(rows)]
-    values = np.array([[fn(sig) for sig in signals.values()] for _, fn in specs], float)
+    columns = {}
+    for key, sig in signals.items():
+        # Each signal checked under its own name, so that an error says which one.
+        columns[key] = c.signal(f"signals[{key!r}]", sig, min_length=1)
+    values = np.empty((len(specs), len(columns)))
+    for i, (row, fn) in enumerate(specs):
+        for j, (key, sig) in enumerate(columns.items()):
+            try:
+                values[i, j] = fn(sig)
+            except InputError as e:
+                raise type(e)(f"signals[{key!r}] (row {row!r}): {e}") from None
     return StatisticsTable(tuple(n for n, _ in specs), tuple(signals), values)
 
 

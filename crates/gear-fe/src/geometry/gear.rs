@@ -223,11 +223,14 @@ impl Gear {
         if h > r * sa * sa {
             let x_min = hf - rho_c * (1.0 - sa) - 0.5 * z * sa * sa;
             return Err(GeometryError::Undercut(format!(
-                "teeth = {} with profile_shift_coef = {} is undercut by the rack cutter \
-                 (straight flank reaches {:.4e} m below the pitch line, interference point at {:.4e} m); \
-                 use profile_shift_coef >= {x_min:.4} or more teeth",
+                "teeth = {} with profile_shift_coef = {} is undercut by the rack cutter of \
+                 cutter_tip_radius_coef = {} and dedendum_coef = {} (straight flank reaches \
+                 {:.4e} m below the pitch line, interference point at {:.4e} m); \
+                 use profile_shift_coef >= {x_min:.4}, a larger cutter_tip_radius_coef or more teeth",
                 spec.teeth,
                 crate::error::g6(x),
+                crate::error::g6(rho_c),
+                crate::error::g6(hf),
                 h,
                 r * sa * sa
             )));

@@ -384,8 +384,9 @@ impl GearMesh {
             }
             if depth >= room || rc + 1.3 * p.hole_radius >= rbody {
                 return Err(FeError::Mesh(format!(
-                    "pin holes of radius {:.4e} m on the circle r = {rc:.4e} m do not fit in the \
-                     rim between the root circle {rf:.4e} m and the outer circle {rbody:.4e} m",
+                    "pin holes of radius {:.4e} m (pin_radius) on the circle r = {rc:.4e} m \
+                     (pin_circle_radius) do not fit in the rim between the root circle {rf:.4e} m \
+                     and the outer circle {rbody:.4e} m",
                     p.hole_radius
                 )));
             }
@@ -873,7 +874,8 @@ fn pin_rectangles(
         };
         if nci < 2 || nci > ni / 2 {
             return Err(FeError::Mesh(format!(
-                "pin hole at {:.3} deg: no room in the band for the hole",
+                "pin hole at {:.3} deg: no room in the band for the hole (pin_radius too large \
+                 for the pins' spacing)",
                 ang.to_degrees()
             )));
         }
@@ -883,7 +885,8 @@ fn pin_rectangles(
             let rows_meet = rect.cj0 < q.cj0 + q.ncj && q.cj0 < rect.cj0 + rect.ncj;
             if overlap && rows_meet {
                 return Err(FeError::Mesh(format!(
-                    "pin holes at {:.3} deg and another one are too close to mesh apart",
+                    "pin holes at {:.3} deg and another one are too close to mesh apart (pins: \
+                     spread the pin angles further apart or use a smaller pin_radius)",
                     ang.to_degrees()
                 )));
             }

@@ -401,11 +401,13 @@ impl PairModel {
             if z.gap - z.lever * r.rotation < 0.05 * approach {
                 return Err(FeError::Contact(format!(
                     "{where_}: tooth pair {} (outside the modelled pairs {}) comes within \
-                     {:.2e} m of contact under this load; build the model with positions \
-                     covering that pair",
+                     {:.2e} m of contact under this load (torque = {} N*m deforms the teeth \
+                     beyond the modelled window); reduce the torque or build the model with \
+                     positions covering that pair",
                     z.k,
                     self.pair_range(),
-                    z.gap - z.lever * r.rotation
+                    z.gap - z.lever * r.rotation,
+                    crate::error::g6(torque)
                 )));
             }
         }
