@@ -8,6 +8,7 @@ import math
 
 from .. import _validate as v
 from ..errors import InputError, ResourceError
+from . import _checks
 
 SCHEMES = ("newmark", "hht", "generalized_alpha")
 
@@ -35,9 +36,19 @@ def mesh_frequency(steady_speed, teeth: int) -> float:
 
 
 def plan(
-    duration, dt, output_every, *, mesh_frequency: float, bytes_per_sample: float
+    duration,
+    dt,
+    output_every,
+    *,
+    mesh_frequency: float,
+    bytes_per_sample: float,
+    speed_from: str = "",
 ) -> tuple[float, int, int]:
-    """Validated ``(dt, n_steps, output_every)`` of a run of ``duration`` seconds."""
+    """Validated ``(dt, n_steps, output_every)`` of a run of ``duration`` seconds.
+    ``speed_from`` says what sets the steady speed (e.g. "input_torque = 100 N·m,
+    load_coef = 0.0075"), for the message of a step too coarse for it."""
+    if speed_from:
+        speed_from = f", the steady speed of {speed_from}"
     dt = v.positive("dt", dt)
     duration = v.positive("duration", duration)
     n_float = duration / dt
@@ -54,13 +65,14 @@ def plan(
             f"(got {n_float:.6f} steps)"
         )
     if math.isfinite(mesh_frequency) and mesh_frequency > 0.0:
-        per_period = 1.0 / (mesh_frequency * dt)
+        # period / dt, not 1 / (f · dt): f · dt underflows to 0 for a tiny speed.
+        per_period = (1.0 / mesh_frequency) / dt
         if per_period < MIN_STEPS_PER_MESH_PERIOD:
             raise InputError(
                 f"dt = {dt} s: resolves the mesh period ({1.0 / mesh_frequency:.4g} s at the "
-                f"steady mesh frequency {mesh_frequency:.4g} Hz) with {per_period:.3g} "
-                f"steps; at least {MIN_STEPS_PER_MESH_PERIOD} are needed to follow the "
-                f"mesh-stiffness variation: use dt <= "
+                f"steady mesh frequency {mesh_frequency:.4g} Hz{speed_from}) with "
+                f"{per_period:.3g} steps; at least {MIN_STEPS_PER_MESH_PERIOD} are needed to "
+                f"follow the mesh-stiffness variation: use dt <= "
                 f"{1.0 / (MIN_STEPS_PER_MESH_PERIOD * mesh_frequency):.3g} s"
             )
     every = v.integer("output_every", output_every, lo=1)
@@ -77,6 +89,9 @@ def scheme_value(scheme: str, alpha, rho_inf) -> float:
     """The scheme's parameter: 0 for Newmark, HHT's α in [0, 1/3], generalised-α's ρ∞
     in [0, 1]."""
     v.choice("scheme", scheme, SCHEMES)
+    # The parameter of the other schemes is unused, but must still be a number.
+    v.real("alpha", alpha)
+    v.real("rho_inf", rho_inf)
     if scheme == "hht":
         return v.real("alpha", alpha, lo=0.0, hi=1.0 / 3.0)
     if scheme == "generalized_alpha":
@@ -96,8 +111,8 @@ def start_state(start: str, initial_state, labels) -> tuple[list | None, list | 
         u0, v0 = initial_state
     except (TypeError, ValueError):
         raise InputError("initial_state: must be (displacement, velocity)") from None
-    u0 = v.finite_array("initial_state[0]", u0, ndim=1)
-    v0 = v.finite_array("initial_state[1]", v0, ndim=1)
+    u0 = _checks.state("initial_state[0]", u0)
+    v0 = _checks.state("initial_state[1]", v0)
     n = len(labels)
     if u0.size != n or v0.size != n:
         raise InputError(f"initial_state: two arrays of {n} ({', '.join(labels)}) expected")

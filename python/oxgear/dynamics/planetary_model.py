@@ -12,15 +12,16 @@ from __future__ import annotations
 import inspect
 import math
 import numbers
+import sys
 from collections.abc import Callable
 
 import numpy as np
 
 from .. import _oxgear
 from .. import _validate as v
-from ..errors import InputError
+from ..errors import InputError, OxgearError
 from ..geometry import Crack, PlanetarySet
-from . import _steps
+from . import _checks, _steps
 from .modes import Modes, solve_modes
 from .planetary import BODIES, CENTRAL, MESHES, LumpedPlanetary, _per_body
 from .planetary_results import PlanetaryResponse
@@ -30,6 +31,10 @@ from .tables import StiffnessTable
 __all__ = ["PlanetaryModel"]
 
 _FRAMES = ("carrier", "nominal")
+#: Largest |torque| (N·m) of a static equilibrium: 100 times the largest gear drives
+#: built (~1e7 N·m, ship and wind-turbine gearboxes). Beyond it the static deflections
+#: leave any tooth geometry and the contact iteration has nothing to converge to.
+MAX_TORQUE = 1e9
 #: Drive line of thesis Chapter 4 / Appendix C (Chapter 6 prints none).
 DRIVE_LINE = {
     "motor_inertia": 0.07,
@@ -59,6 +64,12 @@ def _load_law(load, load_coef) -> tuple[str, float, tuple | None, object]:
     """(kind, value, table, description) of the load law."""
     if load is None:
         c = v.real("load_coef", load_coef, lo=0.0)
+        if 0.0 < c < sys.float_info.min:
+            # The balancing speed √(T/c) would overflow.
+            raise InputError(
+                f"load_coef = {c!r}: must be 0 or >= {sys.float_info.min!r} (a subnormal "
+                "number, whose reciprocal overflows)"
+            )
         return "quadratic", c, None, f"{c} ω²"
     if isinstance(load, numbers.Real) and not isinstance(load, bool):
         t = v.real("load", load)
@@ -213,6 +224,7 @@ class PlanetaryModel:
             if len(c) != n or not all(isinstance(t, StiffnessTable) for t in c):
                 raise InputError(f"{name}: {n} StiffnessTable curves (one per planet) expected")
         kind, value, table, load_desc = _load_law(load, load_coef)
+        self._load_coef = value if kind == "quadratic" else None
         v.choice("frame", frame, _FRAMES)
         speed = None if carrier_speed is None else v.real("carrier_speed", carrier_speed)
         if frame == "carrier" and speed is not None:
@@ -412,6 +424,12 @@ class PlanetaryModel:
     def steady_speed(self) -> float:
         """Carrier speed (rad/s) at which the load balances the input: T_out(Ω) =
         (1 + Zr/Zs)·Tin. 27.60 rad/s for the thesis (Tin = 100 N·m, 0.75 ω²)."""
+        if self._load_coef == 0.0:
+            raise InputError(
+                f"load_coef = 0: a quadratic load c·ω² with c = 0 balances no input torque "
+                f"(input_torque = {self.parameters['input_torque']:.6g} N·m), so there is no "
+                'steady speed; give load_coef > 0 or start from "rest" / a "state"'
+            )
         return self._core.steady_speed()
 
     def _split(self, d: dict) -> dict:
@@ -431,19 +449,35 @@ class PlanetaryModel:
         """Steady running at :attr:`steady_speed` with the static deflections of that
         load: {"displacement", "velocity", "carrier_speed", "sun_mesh_force",
         "ring_mesh_force" (N,), "sun_center" (x, y in the carrier frame)}."""
-        return self._split(self._core.steady_state(v.real("initial_angle", initial_angle)))
+        return self._split(
+            self._core.steady_state(
+                _checks.angle("initial_angle", initial_angle, _checks.MAX_CARRIER_ANGLE)
+            )
+        )
 
     def static_equilibrium(self, angle: float = 0.0, torque: float | None = None) -> dict:
         """Static deflections with ``torque`` (default the input torque) on the motor,
         (1 + Zr/Zs)·torque on the load, carrier at ``angle`` (rad); keys as
-        :meth:`steady_state`."""
-        t = self.parameters["input_torque"] if torque is None else v.real("torque", torque)
-        return self._split(self._core.static_equilibrium(v.real("angle", angle), t))
+        :meth:`steady_state`. ``|torque|`` is at most :data:`MAX_TORQUE`."""
+        t = (
+            self.parameters["input_torque"]
+            if torque is None
+            else v.real("torque", torque, lo=-MAX_TORQUE, hi=MAX_TORQUE)
+        )
+        angle = _checks.angle("angle", angle, _checks.MAX_CARRIER_ANGLE)
+        try:
+            return self._split(self._core.static_equilibrium(angle, t))
+        except OxgearError as e:
+            # No equilibrium, or a contact iteration that does not converge: the torque
+            # and the carrier angle decide it together.
+            raise type(e)(f"at angle = {angle:.6g} rad, torque = {t:.6g} N·m: {e}") from None
 
     def mesh_stiffness_at(self, carrier_angle) -> dict:
         """Torsional stiffness (N·m/rad) of every mesh at carrier angles relative to the
         ring (rad): {"sun": (A, N), "ring": (A, N)}, the phasing without dynamics."""
-        th = v.finite_array("carrier_angle", np.atleast_1d(carrier_angle), ndim=1)
+        th = _checks.angle_array(
+            "carrier_angle", v.finite_array("carrier_angle", np.atleast_1d(carrier_angle), ndim=1)
+        )
         k = np.asarray(self._core.mesh_stiffness_at([float(x) for x in th]))
         return {"sun": k[:, : self.n_planets], "ring": k[:, self.n_planets :]}
 
@@ -457,12 +491,17 @@ class PlanetaryModel:
         state's carrier angle, contact flags, linearised load): for independent
         integrators (``benchmarks/bench_planetary_dynamics.py``) and checks."""
         n = len(self.dof_labels)
-        u = v.finite_array("displacement", displacement, ndim=1)
-        w = v.finite_array("velocity", velocity, ndim=1)
+        u = _checks.state("displacement", displacement)
+        w = _checks.state("velocity", velocity)
         if u.size != n or w.size != n:
             raise InputError(f"displacement, velocity: {n} values each (dof_labels) expected")
-        k, c, f = self._core.operators(v.real("t", t), u, w)
-        return np.asarray(k), np.asarray(c), np.asarray(f)
+        k, c, f = (np.asarray(x) for x in self._core.operators(v.real("t", t), u, w))
+        if not (np.isfinite(k).all() and np.isfinite(c).all() and np.isfinite(f).all()):
+            raise InputError(
+                f"displacement, velocity: K, C or F is not finite at this state (largest "
+                f"|displacement| {np.abs(u).max():.6g}, |velocity| {np.abs(w).max():.6g})"
+            )
+        return k, c, f
 
     @property
     def lumped(self) -> LumpedPlanetary:
@@ -498,13 +537,24 @@ class PlanetaryModel:
         the carrier).
         """
         w = v.real("carrier_speed", carrier_speed, lo=0.0)
+        hold_load = _checks.flag("hold_load", hold_load)
         mats = self._core.modal_matrices()
         labels = list(self.dof_labels)
         keep = np.arange(len(labels))
         if hold_load:
             keep = keep[:-1]
-        ix = np.ix_(keep, keep)
         centripetal = np.asarray(mats["centripetal"]) - np.asarray(mats["geometric"])
+        try:
+            return self._solve_modes(mats, centripetal, labels, keep, w)
+        except InputError as e:
+            if hold_load or "rigid-body rotation" not in str(e):
+                raise
+            raise InputError(
+                f"hold_load = False: {e}; or hold the load (hold_load=True: θout grounded)"
+            ) from None
+
+    def _solve_modes(self, mats, centripetal, labels, keep, w) -> Modes:
+        ix = np.ix_(keep, keep)
         return solve_modes(
             np.asarray(mats["mass"])[keep],
             np.asarray(mats["stiffness"])[ix],
@@ -541,7 +591,9 @@ class PlanetaryModel:
             run-up to wait for); "rest": still and undeflected (frame "carrier" only);
             "state": ``initial_state = (displacement, velocity)``.
         initial_angle : float
-            Carrier angle at t = 0 (rad) from sun-planet mesh 1 at its pitch point.
+            Carrier angle at t = 0 (rad) from sun-planet mesh 1 at its pitch point;
+            ``|initial_angle| <= 1e6`` (``_checks.MAX_CARRIER_ANGLE``: the precision of
+            the absolute rotations the state holds).
         scheme : {"newmark", "hht", "generalized_alpha"}
             Average acceleration (the thesis's), HHT-α (``alpha``), generalised-α
             (``rho_inf``).
@@ -564,11 +616,16 @@ class PlanetaryModel:
             output_every,
             mesh_frequency=_steps.mesh_frequency(lambda: self.steady_speed, self.teeth["ring"]),
             bytes_per_sample=(3 * dim + 10 * self.n_planets) * 8,
+            speed_from=(
+                f"input_torque = {self.parameters['input_torque']:.6g} N·m against the load "
+                f"{self.parameters['load']}"
+                + ("" if self._load_coef is None else f" (load_coef = {self._load_coef:.6g})")
+            ),
         )
         v.integer("max_iterations", max_iterations, lo=1, hi=10_000)
         value = _steps.scheme_value(scheme, alpha, rho_inf)
         u0, v0 = _steps.start_state(start, initial_state, self.dof_labels)
-        angle = v.real("initial_angle", initial_angle)
+        angle = _checks.angle("initial_angle", initial_angle, _checks.MAX_CARRIER_ANGLE)
         out = self._core.simulate(
             n_steps, dt, scheme, value, int(max_iterations), every, start, angle, u0, v0
         )

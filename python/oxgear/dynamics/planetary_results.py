@@ -12,6 +12,7 @@ import numpy as np
 from .. import _validate as v
 from ..errors import InputError
 from ..results import Result
+from . import _checks
 from .results import AngleDomainSignals, resample_to_angle
 
 __all__ = ["PlanetaryResponse"]
@@ -83,6 +84,44 @@ class PlanetaryResponse(Result):
     total_solves: int = 0
     meta: dict = field(default_factory=dict)
 
+    def __post_init__(self):
+        # The class's own invariants, which the generic Result.load cannot know: the
+        # state columns are named by dof_labels, the mesh columns are the planets, and
+        # the views need the tooth numbers and base radii (a file whose header lost its
+        # fields must not load into a result that fails on first use).
+        dim = np.shape(self.displacement)[1] if np.ndim(self.displacement) == 2 else None
+        labels = self.dof_labels
+        if (
+            not isinstance(labels, list)
+            or not all(isinstance(x, str) for x in labels)
+            or len(labels) != dim
+        ):
+            raise InputError(
+                f"dof_labels: {len(labels) if isinstance(labels, list) else labels!r} labels "
+                f"for {dim} state columns (displacement shape {np.shape(self.displacement)})"
+            )
+        angles = self.planet_angles_deg
+        n_mesh = np.shape(self.sun_mesh_force)[1] if np.ndim(self.sun_mesh_force) == 2 else None
+        if not isinstance(angles, list) or len(angles) != n_mesh or not angles:
+            raise InputError(
+                f"planet_angles_deg: {len(angles) if isinstance(angles, list) else angles!r} "
+                f"planet angles for {n_mesh} mesh columns"
+            )
+        for name, keys in (
+            ("teeth", ("sun", "planet", "ring")),
+            ("base_radius", ("sun", "ring", "carrier", "planet")),
+            ("pressure_angle_deg", ("sun", "ring")),
+        ):
+            d = getattr(self, name)
+            if not isinstance(d, dict) or any(k not in d for k in keys):
+                raise InputError(f"{name} = {v._short(d)}: needs the keys {list(keys)}")
+            for k in keys:
+                v.positive(f"{name}[{k!r}]", d[k])
+        v.choice("frame", self.frame, ("carrier", "nominal"))
+        for lab in (*(f"{b}.u" for b in ("sun", "ring", "carrier")), "motor", "load"):
+            if lab not in labels:
+                raise InputError(f"dof_labels: {lab!r} is missing")
+
     # -- named views ----------------------------------------------------------------------
     def _col(self, arr, label: str) -> np.ndarray:
         return np.asarray(arr)[:, self.dof_labels.index(label)]
@@ -143,6 +182,10 @@ class PlanetaryResponse(Result):
         planet's deflection from its nominal position) in the fixed frame: {"x", "y",
         "vx", "vy", "ax", "ay"} (m, m/s, m/s²), thesis eqs. 6.7-6.9 with
         (X, Y) = Rᵀ(Φ)(x, y), R = [[cos Φ, sin Φ], [−sin Φ, cos Φ]]."""
+        if not isinstance(body, str):
+            raise InputError(
+                f"body = {v._short(body)}: must be 'sun', 'ring', 'carrier' or 'planet<n>'"
+            )
         if body.startswith("planet"):
             k = int(body[6:]) - 1 if body[6:].isdigit() else -1
             if not 0 <= k < self.n_planets:
@@ -211,7 +254,7 @@ class PlanetaryResponse(Result):
         per revolution for its force plots; spectra need more). Per-planet arrays give
         one signal per planet, "name[k]" (column k, planet k + 1)."""
         series: dict = {}
-        for q in quantities:
+        for q in _checks.names("quantities", quantities):
             series |= self._series(q)
         units = {q: self._unit(q) for q in series}
         if samples_per_revolution is not None:

@@ -28,6 +28,7 @@ import numpy as np
 from .. import _validate as v
 from ..errors import InputError
 from ..geometry import Crack, Gear, PlanetarySet
+from . import _checks
 from .tables import StiffnessTable
 
 __all__ = [
@@ -61,8 +62,13 @@ def _annulus(gear: Gear, r_in: float, r_out: float) -> tuple[float, float]:
 
 def default_properties(ps: PlanetarySet, carrier_arm: float = CARRIER_ARM) -> dict:
     """Masses, I/r², base radii, pressure angles and supports of the set's bodies
-    (module docstring), as the keyword dicts of :class:`PlanetaryModel`."""
-    arm = v.positive("carrier_arm", carrier_arm)
+    (module docstring), as the keyword dicts of :class:`PlanetaryModel`.
+
+    ``carrier_arm`` (m) is at most the carrier radius (planet-centre radius): a
+    square arm wider than the radius it spans is no arm."""
+    if not isinstance(ps, PlanetarySet):
+        raise InputError(f"ps = {v._short(ps)}: must be an oxgear.PlanetarySet")
+    arm = v.real("carrier_arm", v.positive("carrier_arm", carrier_arm), hi=ps.carrier_radius)
     sun, planet, ring = ps.sun, ps.planet, ps.ring
     m_s, i_s = _annulus(sun, sun.hub_radius or 0.0, sun.pitch_radius)
     m_p, i_p = _annulus(planet, planet.hub_radius or 0.0, planet.pitch_radius)
@@ -119,7 +125,8 @@ def pin_modulation(pins: int = 11, depth: float = 0.2, phase_deg: float = 0.0) -
     eps = d / (1.0 - d)
 
     def factor(theta):
-        x = np.mod(np.asarray(theta, dtype=float) - ph, 2 * math.pi / p) * p / (2 * math.pi)
+        theta = _checks.angle_array("theta", theta)
+        x = np.mod(theta - ph, 2 * math.pi / p) * p / (2 * math.pi)
         return 1.0 / (1.0 + eps * 16.0 * x * x * (1.0 - x) ** 2)
 
     factor.description = f"pin_modulation(pins={p}, depth={d}, phase_deg={math.degrees(ph)})"
@@ -200,6 +207,7 @@ def set_curves(
     healthy_r = _analytic(pr, 1, per, torque * zp / zs)
     sun = [healthy_s] * n
     ring = [healthy_r] * n
+    v.integer("cracked_planet", cracked_planet, lo=1, hi=n)
     if crack is not None:
         if not isinstance(crack, Crack):
             raise InputError(f"crack = {crack!r}: must be an oxgear.Crack")

@@ -11,6 +11,7 @@ import numpy as np
 from .. import _validate as v
 from ..errors import InputError
 from ..results import Result
+from . import _checks
 
 __all__ = ["DOF", "AngleDomainSignals", "SpurResponse", "resample_to_angle"]
 
@@ -148,7 +149,7 @@ class SpurResponse(Result):
         v.choice("shaft", shaft, ("pinion", "gear"))
         theta = np.asarray(self.pinion_angle if shaft == "pinion" else self.gear_angle)
         series = {}
-        for name in quantities:
+        for name in _checks.names("quantities", quantities):
             try:
                 series[name] = np.asarray(getattr(self, name), dtype=float)
             except AttributeError:

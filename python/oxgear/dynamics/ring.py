@@ -19,7 +19,7 @@ from .. import _oxgear
 from .. import _validate as v
 from ..errors import InputError, ResourceError
 from ..geometry import Gear
-from . import _steps
+from . import _checks, _steps
 from .modes import Modes, _multiplicities
 from .ring_loads import RingLoads
 from .ring_response import RingResponse
@@ -41,6 +41,11 @@ _MAX_RECORD_BYTES = 4e9
 #: Default damping: this ratio at the lowest natural frequency f1 and at 10·f1.
 DEFAULT_DAMPING_RATIO = 0.02
 DEFAULT_DAMPING_SPAN = 10.0
+#: Largest support stiffness (N/m² for a Foundation, N/m for a pin). A steel rim's own
+#: stiffness is ~1e8-1e10 in these units: a support 1e6 times stiffer is rigid for all
+#: purposes (rigid pins: ``Pins(stiffness=None)``), and from ~1e18 on the eigenproblem
+#: loses the rim to round-off (held modes at 0 Hz, then ω² < 0).
+MAX_SUPPORT_STIFFNESS = 1e16
 
 
 @dataclass(frozen=True)
@@ -58,8 +63,8 @@ class Foundation:
     tangential: float = 0.0
 
     def __post_init__(self):
-        r = v.real("radial", self.radial, lo=0.0)
-        t = v.real("tangential", self.tangential, lo=0.0)
+        r = v.real("radial", self.radial, lo=0.0, hi=MAX_SUPPORT_STIFFNESS)
+        t = v.real("tangential", self.tangential, lo=0.0, hi=MAX_SUPPORT_STIFFNESS)
         if r == 0.0 and t == 0.0:
             raise InputError("Foundation(radial=0, tangential=0) is a free ring: use support=None")
         object.__setattr__(self, "radial", r)
@@ -92,12 +97,21 @@ class Pins:
     def __post_init__(self):
         n = v.integer("count", self.count, lo=1, hi=10_000)
         if self.stiffness is not None:
-            object.__setattr__(self, "stiffness", v.positive("stiffness", self.stiffness))
-        first = v.real("first_angle_deg", self.first_angle_deg)
+            k = v.real(
+                "stiffness", v.positive("stiffness", self.stiffness), hi=MAX_SUPPORT_STIFFNESS
+            )
+            object.__setattr__(self, "stiffness", k)
+        first = _checks.angle_deg("first_angle_deg", self.first_angle_deg)
         if self.angles_deg is None:
             angles = tuple(first + 360.0 * k / n for k in range(n))
         else:
-            angles = tuple(float(a) for a in v.finite_array("angles_deg", self.angles_deg, ndim=1))
+            angles = v.finite_array("angles_deg", self.angles_deg, ndim=1)
+            if angles.size and np.abs(angles).max() > _checks.MAX_ANGLE_DEG:
+                raise InputError(
+                    f"angles_deg: {np.abs(angles).max():.6g}° is beyond "
+                    f"±{_checks.MAX_ANGLE_DEG:.0e}° (the position within a turn is lost)"
+                )
+            angles = tuple(float(a) for a in angles)
             if len(angles) != n:
                 raise InputError(f"angles_deg: holds {len(angles)} angles, count = {n}")
         object.__setattr__(self, "angles_deg", angles)
@@ -231,7 +245,7 @@ class RingModel:
         self.ring = ring
         self.elements = n
         self.support = support
-        self.first_node_angle_deg = v.real("first_node_angle_deg", first_node_angle_deg)
+        self.first_node_angle_deg = _checks.angle_deg("first_node_angle_deg", first_node_angle_deg)
         kind, radial, tangential, pins, kpin = "free", 0.0, 0.0, [], None
         if isinstance(support, Foundation):
             kind, radial, tangential = "foundation", support.radial, support.tangential

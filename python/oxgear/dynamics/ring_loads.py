@@ -15,10 +15,13 @@ import math
 import numpy as np
 
 from .. import _validate as v
-from ..errors import InputError
+from ..errors import InputError, ResourceError
 
 __all__ = ["RingLoads"]
 
+#: Force samples (steps × planets) a synthetic history may hold: 0.4 GB of forces and
+#: as much again of planet positions.
+_MAX_SAMPLES = 5e7
 #: Relative tolerance on the uniformity of the time grid.
 _GRID_TOL = 1e-9
 
@@ -195,10 +198,18 @@ class RingLoads:
         w = v.positive("carrier_speed", carrier_speed)
         dt = v.positive("dt", dt)
         dur = v.positive("duration", duration)
+        n = v.integer("n_planets", n_planets, lo=1, hi=64)
+        # Estimate the samples before making them (a duration of 1e300 s must not
+        # reach np.arange).
+        if not dur / dt <= _MAX_SAMPLES / n:
+            raise ResourceError(
+                f"duration / dt = {dur / dt:.3g} steps (duration = {dur:.6g} s, dt = "
+                f"{dt:.6g} s) of {n} planets: more than the {_MAX_SAMPLES:.0e} force samples "
+                "a synthetic history may hold; shorten duration or raise dt"
+            )
         steps = round(dur / dt)
         if steps < 1 or abs(dur / dt - steps) > 1e-6 * max(1.0, steps):
             raise InputError(f"duration = {dur}: must be a whole number of steps of dt = {dt}")
-        n = v.integer("n_planets", n_planets, lo=1, hi=64)
         a = v.real("mesh_ripple", mesh_ripple, lo=0.0)
         b = v.real("pin_ripple", pin_ripple, lo=0.0)
         z = v.positive("mesh_order", mesh_order)

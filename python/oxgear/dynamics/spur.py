@@ -13,9 +13,9 @@ import numpy as np
 
 from .. import _oxgear
 from .. import _validate as v
-from ..errors import InputError
+from ..errors import InputError, OxgearError
 from ..geometry import GearPair
-from . import _steps
+from . import _checks, _steps
 from .results import DOF, SpurResponse
 from .tables import (
     StiffnessTable,
@@ -25,6 +25,25 @@ from .tables import (
 )
 
 __all__ = ["SpurPair"]
+
+#: Largest |torque| (N·m) of a static equilibrium: 100 times the largest gear drives
+#: built (~1e7 N·m); beyond it the deflections leave any tooth geometry.
+MAX_TORQUE = 1e9
+#: Largest constant mesh stiffness (N·m/rad): 4e9 times the thesis's 2.5e5. The rigid
+#: rotation of the drive line is a null vector of K only to round-off, ε·k_mesh; with
+#: the shafts' 500 N·m/rad that round-off swamps the shafts from ~1e19 on (the
+#: equilibrium then finds "work on a rigid rotation").
+MAX_MESH_STIFFNESS = 1e15
+#: Largest mass (kg) or inertia (kg·m²): a million times the largest rotors built
+#: (turbine-generator sets, ~1e6 kg·m²); far beyond it the step's 4M/dt² overflows.
+MAX_INERTIA = 1e12
+#: The load torque c·ω|ω| enters each step at the predicted speed (explicitly): its
+#: tangent 2c|ω| on the load inertia is stable while dt·2c|ω|/J_load stays below 2.
+_LOAD_STEP_LIMIT = 2.0
+
+
+def _inertia(name: str, value) -> float:
+    return v.real(name, v.positive(name, value), hi=MAX_INERTIA)
 
 
 def _pair_of(name: str, value, positive: bool) -> tuple[float, float]:
@@ -137,12 +156,12 @@ class SpurPair:
         qc = _pair_of("shaft_damping", shaft_damping, False)
         qs = _pair_of("torsional_damping", torsional_damping, False)
         params = {
-            "motor_inertia": v.positive("motor_inertia", motor_inertia),
-            "load_inertia": v.positive("load_inertia", load_inertia),
-            "pinion_mass": v.positive("pinion_mass", pinion_mass),
-            "gear_mass": v.positive("gear_mass", gear_mass),
-            "pinion_inertia": v.positive("pinion_inertia", pinion_inertia),
-            "gear_inertia": v.positive("gear_inertia", gear_inertia),
+            "motor_inertia": _inertia("motor_inertia", motor_inertia),
+            "load_inertia": _inertia("load_inertia", load_inertia),
+            "pinion_mass": _inertia("pinion_mass", pinion_mass),
+            "gear_mass": _inertia("gear_mass", gear_mass),
+            "pinion_inertia": _inertia("pinion_inertia", pinion_inertia),
+            "gear_inertia": _inertia("gear_inertia", gear_inertia),
             "input_shaft_stiffness": kc[0],
             "output_shaft_stiffness": kc[1],
             "input_shaft_damping": qc[0],
@@ -170,7 +189,11 @@ class SpurPair:
         if mesh_stiffness is None:
             table = standin_stiffness(pair)
         elif isinstance(mesh_stiffness, numbers.Real) and not isinstance(mesh_stiffness, bool):
-            constant = v.positive("mesh_stiffness", mesh_stiffness)
+            constant = v.real(
+                "mesh_stiffness",
+                v.positive("mesh_stiffness", mesh_stiffness),
+                hi=MAX_MESH_STIFFNESS,
+            )
         else:
             table = StiffnessTable.from_object(mesh_stiffness, pair)
         if table is not None and extrapolate is not None and extrapolate != table.extrapolate:
@@ -225,13 +248,24 @@ class SpurPair:
     def steady_state(self, initial_angle: float = 0.0) -> dict:
         """Steady running at :attr:`steady_speed`: {"displacement", "velocity" (6,),
         "speed", "iterations"}; the pinion at ``initial_angle`` (rad)."""
-        return self._core.steady_state(v.real("initial_angle", initial_angle))
+        return self._core.steady_state(_checks.angle("initial_angle", initial_angle))
 
     def static_equilibrium(self, angle: float = 0.0, torque: float | None = None) -> dict:
         """Static deflections under ``torque`` (default the input torque) on the motor,
-        balanced by the load: mesh force torque/rp, bearing reactions ∓torque/rp."""
-        torque = self.parameters["input_torque"] if torque is None else v.real("torque", torque)
-        return self._core.static_equilibrium(v.real("angle", angle), torque)
+        balanced by the load: mesh force torque/rp, bearing reactions ∓torque/rp.
+        ``|torque|`` is at most :data:`MAX_TORQUE`."""
+        torque = (
+            self.parameters["input_torque"]
+            if torque is None
+            else v.real("torque", torque, lo=-MAX_TORQUE, hi=MAX_TORQUE)
+        )
+        angle = _checks.angle("angle", angle)
+        try:
+            return self._core.static_equilibrium(angle, torque)
+        except OxgearError as e:
+            # A deflection leaving the table's offset range, or no equilibrium: the
+            # torque and the angle decide it together.
+            raise type(e)(f"at angle = {angle:.6g} rad, torque = {torque:.6g} N·m: {e}") from None
 
     def operating(self, center_distance: float) -> dict:
         """α' (rad), contact ratios (standard and thesis code) and path of contact at a
@@ -245,6 +279,29 @@ class SpurPair:
             "contact_ratio_thesis_code": eps_code,
             "path_of_contact": (s0, s1),
         }
+
+    def _check_load_step(self, dt: float, v0) -> None:
+        """Refuses a step too coarse for the explicit load term (_LOAD_STEP_LIMIT)."""
+        p = self.parameters
+        c = p["load_coef"]
+        if c == 0.0:
+            return
+        q = self.pair.driver.base_radius / self.pair.driven.base_radius
+        try:
+            w_out = q * abs(self.steady_speed)
+        except InputError:
+            w_out = 0.0
+        if v0 is not None:
+            w_out = max(w_out, abs(v0[DOF.index("load_angle")]))
+        ratio = dt * 2.0 * c * w_out / p["load_inertia"]
+        if ratio > _LOAD_STEP_LIMIT:
+            raise InputError(
+                f"load_coef = {c:.6g} N·m·s²/rad²: the load's tangent 2c|ω| = "
+                f"{2.0 * c * w_out:.6g} N·m·s/rad at the output speed {w_out:.6g} rad/s on "
+                f"load_inertia = {p['load_inertia']:.6g} kg·m² needs dt <= "
+                f"{_LOAD_STEP_LIMIT * p['load_inertia'] / (2.0 * c * w_out):.3g} s (the load "
+                f"enters each step explicitly), got dt = {dt:.6g} s"
+            )
 
     # -- simulation ---------------------------------------------------------------------
     def simulate(
@@ -272,7 +329,8 @@ class SpurPair:
             ``initial_state = (displacement, velocity)``, two sequences of 6.
         initial_angle : float
             Pinion angle at t = 0 (rad) for "steady" and "rest"; pinion tooth 0 is at
-            the pitch point at angle 0.
+            the pitch point at angle 0. ``|initial_angle| <= 1e8``
+            (``_checks.MAX_ANGLE``: beyond it the phase within a mesh cycle is lost).
         scheme : {"newmark", "hht", "generalized_alpha"}
             Average-acceleration Newmark (the thesis's), HHT-α with ``alpha`` in
             [0, 1/3], or generalised-α with spectral radius ``rho_inf`` in [0, 1].
@@ -298,10 +356,15 @@ class SpurPair:
             output_every,
             mesh_frequency=_steps.mesh_frequency(lambda: self.steady_speed, self.pair.driver.teeth),
             bytes_per_sample=260,
+            speed_from=(
+                f"input_torque = {self.parameters['input_torque']:.6g} N·m against load_coef = "
+                f"{self.parameters['load_coef']:.6g} N·m·s²/rad² and torsional_damping"
+            ),
         )
         v.integer("max_iterations", max_iterations, lo=1, hi=10_000)
         value = _steps.scheme_value(scheme, alpha, rho_inf)
         u0, v0 = _steps.start_state(start, initial_state, DOF)
+        self._check_load_step(dt, v0)
         out = self._core.simulate(
             n_steps,
             dt,
@@ -310,7 +373,7 @@ class SpurPair:
             int(max_iterations),
             every,
             start,
-            v.real("initial_angle", initial_angle),
+            _checks.angle("initial_angle", initial_angle),
             u0,
             v0,
         )

@@ -22,9 +22,10 @@ import numpy as np
 
 from .. import _oxgear
 from .. import _validate as v
-from ..errors import InputError
+from ..errors import GeometryError, InputError
 from ..geometry import Crack, GearPair
 from ..results import Result
+from . import _checks
 
 __all__ = [
     "STANDIN_SOURCE",
@@ -83,15 +84,17 @@ class StiffnessTable(Result):
     meta: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        angle = v.finite_array("angle", self.angle, ndim=1)
+        angle = _checks.angle_array("angle", v.finite_array("angle", self.angle, ndim=1))
         offset = v.finite_array("offset", self.offset, ndim=1)
+        if offset.size == 0:
+            raise InputError("offset: holds no value; one offset (m) at least is needed")
         tors = v.finite_array("torsional", self.torsional)
         if tors.ndim == 1:
             tors = tors[None, :]
         if tors.shape != (offset.size, angle.size):
             raise InputError(
-                f"torsional: shape {tors.shape} does not match (offsets, angles) = "
-                f"({offset.size}, {angle.size})"
+                f"torsional: shape {tors.shape} does not match (len(offset), len(angle)) = "
+                f"({offset.size}, {angle.size}): check torsional, offset and angle"
             )
         if np.any(tors <= 0.0):
             k = int(np.flatnonzero(tors.ravel() <= 0.0)[0])
@@ -100,6 +103,11 @@ class StiffnessTable(Result):
                 "(a mesh stiffness; contact loss is modelled by the dynamics)"
             )
         period = v.positive("period", self.period)
+        if angle.size and angle[-1] - angle[0] > period * (1.0 + 1e-9):
+            raise InputError(
+                f"angle: spans {angle[-1] - angle[0]:.6g} rad, more than period = {period:.6g} "
+                "rad: give the angles of one period"
+            )
         v.choice("extrapolate", self.extrapolate, _EXTRAPOLATE)
         v.choice("interpolation", self.interpolation, _INTERPOLATION)
         for name, val in (("angle", angle), ("offset", offset), ("torsional", tors)):
@@ -152,7 +160,7 @@ class StiffnessTable(Result):
         present, else the whole number of mesh cycles of ``pair`` the samples span
         (an error if they span a fraction).
         """
-        return cls.from_curves([curve], [0.0], pair, period, interpolation)
+        return cls._from_curves([curve], [0.0], pair, period, interpolation, single=True)
 
     @classmethod
     def from_curves(
@@ -165,29 +173,58 @@ class StiffnessTable(Result):
     ) -> StiffnessTable:
         """A K(θ, Δd) table from one curve per centre-distance offset (m), all sampled
         at the same angles (see :meth:`from_curve` for the curves and the period)."""
+        return cls._from_curves(curves, offsets, pair, period, interpolation, single=False)
+
+    @classmethod
+    def _from_curves(cls, curves, offsets, pair, period, interpolation, *, single: bool):
+        # ``single``: called by from_curve, whose parameter is ``curve``.
+        def label(k):
+            return "curve" if single else f"curves[{k}]"
+
+        if not single and (
+            isinstance(curves, (str, bytes, dict, np.ndarray))
+            or not isinstance(curves, (list, tuple))
+        ):
+            raise InputError(
+                f"curves = {v._short(curves)}: must be a list of curves (objects with .angle "
+                "and .torsional, e.g. oxgear.MeshStiffness), one per offset"
+            )
+        if pair is not None and not isinstance(pair, GearPair):
+            raise InputError(f"pair = {v._short(pair)}: must be None or an oxgear.GearPair")
         curves = list(curves)
         offsets = v.finite_array("offsets", offsets, ndim=1)
         if len(curves) != offsets.size or not curves:
-            raise InputError(f"{len(curves)} curves for {offsets.size} offsets")
-        angle = v.finite_array("curve.angle", getattr(curves[0], "angle", None), ndim=1)
+            raise InputError(f"curves: {len(curves)} curves for {offsets.size} offsets")
+        for k, c in enumerate(curves):
+            if not (hasattr(c, "angle") and hasattr(c, "torsional")):
+                raise InputError(
+                    f"{label(k)} = {v._short(c)}: must be a curve with .angle (rad) and "
+                    ".torsional (N·m/rad), e.g. an oxgear.MeshStiffness"
+                )
+        angle = v.finite_array(f"{label(0)}.angle", curves[0].angle, ndim=1)
         rows = []
         for k, c in enumerate(curves):
-            a = v.finite_array(f"curves[{k}].angle", getattr(c, "angle", None), ndim=1)
-            t = v.finite_array(f"curves[{k}].torsional", getattr(c, "torsional", None), ndim=1)
+            a = v.finite_array(f"{label(k)}.angle", c.angle, ndim=1)
+            t = v.finite_array(f"{label(k)}.torsional", c.torsional, ndim=1)
             if a.shape != angle.shape or not np.allclose(a, angle, rtol=0, atol=1e-12):
-                raise InputError(f"curves[{k}]: sampled at other angles than curves[0]")
+                raise InputError(f"{label(k)}: sampled at other angles than curves[0]")
             if t.shape != a.shape:
                 raise InputError(
-                    f"curves[{k}]: angle {a.shape} and torsional {t.shape} differ in shape"
+                    f"{label(k)}: angle {a.shape} and torsional {t.shape} differ in shape"
                 )
             rows.append(t)
-        meta = dict(getattr(curves[0], "meta", {}) or {})
-        if period is None:
-            period = getattr(curves[0], "period", None) or meta.get("period")
-        if period is None:
-            period = _infer_period(angle, pair)
+        meta = getattr(curves[0], "meta", None)
+        meta = dict(meta) if isinstance(meta, dict) else {}
+        if period is not None:
+            period = v.positive("period", period)
+        else:
+            given = getattr(curves[0], "period", None) or meta.get("period")
+            if given is not None:
+                period = v.positive(f"{label(0)}.period", given)
+            else:
+                period = _infer_period(angle, pair)
         meta.setdefault("source", f"curve ({type(curves[0]).__name__})")
-        return cls(angle, offsets, np.vstack(rows), float(period), "error", interpolation, meta)
+        return cls(angle, offsets, np.vstack(rows), period, "error", interpolation, meta)
 
     @classmethod
     def from_object(cls, obj, pair: GearPair | None = None) -> StiffnessTable:
@@ -237,7 +274,15 @@ class StiffnessTable(Result):
         """Interpolated stiffness (N·m/rad) at ``angle`` (rad) and ``offset`` (m),
         broadcast against each other. Raises :class:`oxgear.RangeError` for offsets
         outside the table unless ``extrapolate == "linear"``."""
-        a, d = np.broadcast_arrays(np.asarray(angle, dtype=float), np.asarray(offset, dtype=float))
+        angle = _checks.angle_array("angle", angle)
+        offset = v.finite_array("offset", offset)
+        try:
+            a, d = np.broadcast_arrays(angle, offset)
+        except ValueError:
+            raise InputError(
+                f"angle, offset: shapes {angle.shape} and {offset.shape} do not broadcast "
+                "against each other"
+            ) from None
         out = self._core.evaluate(np.ascontiguousarray(a.ravel()), np.ascontiguousarray(d.ravel()))
         return out.reshape(a.shape)
 
@@ -269,6 +314,11 @@ def _infer_period(angle: np.ndarray, pair: GearPair | None) -> float:
             "the curve carries no period: pass period= or the gear pair (its mesh cycle "
             "gives the period)"
         )
+    if not isinstance(pair, GearPair):
+        raise InputError(
+            f"pair = {v._short(pair)}: must be an oxgear.GearPair (its mesh cycle gives the "
+            "period) or None with period="
+        )
     if angle.size < 2:
         raise InputError(f"angle: {angle.size} sample(s); a periodic curve needs at least 4")
     cycle = pair.mesh_cycle
@@ -285,6 +335,45 @@ def _infer_period(angle: np.ndarray, pair: GearPair | None) -> float:
             "must cover a whole number of mesh cycles (or pass period=)"
         )
     return n * cycle
+
+
+#: Largest |Δd| (m) of a table's offsets: a centre distance is metres at most, and a
+#: larger offset than this is no centre-distance change a bearing could allow.
+MAX_OFFSET = 1.0
+
+
+def _offsets(value) -> np.ndarray:
+    """The ``offsets`` of a table to build: 1-D, finite, strictly increasing, at
+    least one, within ±MAX_OFFSET."""
+    offsets = v.finite_array("offsets", value, ndim=1)
+    if offsets.size == 0:
+        raise InputError("offsets: holds no value; one centre-distance offset (m) at least")
+    if np.any(np.diff(offsets) <= 0.0):
+        raise InputError(f"offsets = {v._short(offsets)}: must be strictly increasing (m)")
+    if np.abs(offsets).max() > MAX_OFFSET:
+        raise InputError(
+            f"offsets: {np.abs(offsets).max():.6g} m is beyond ±{MAX_OFFSET:g} m (centre-"
+            "distance offsets are of bearing clearances, micrometres to millimetres)"
+        )
+    return offsets
+
+
+class _at_offset:
+    """Re-raises a geometry error of one offset's pair naming ``offsets[k]``."""
+
+    def __init__(self, k: int, dd: float, d0: float):
+        self.k, self.dd, self.d0 = k, float(dd), d0
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, typ, exc, tb):
+        if exc is not None and isinstance(exc, GeometryError) and "offsets" not in str(exc):
+            raise type(exc)(
+                f"offsets[{self.k}] = {self.dd:.6g} m (centre distance "
+                f"{self.d0 + self.dd:.6g} m): {exc}"
+            ) from None
+        return False
 
 
 def design_center_distance(pair: GearPair) -> float:
@@ -347,7 +436,8 @@ def standin_stiffness(
         ρ; 0.4 gives K00 − K10 ≈ 7 kN·m/rad at the pitch point, as thesis §4.3.
     ramp_deg : float
         Pinion rotation over which a pair takes up and sheds load, centred on the
-        theoretical path ends (FE single zones are 1.5–2.3° shorter than theory).
+        theoretical path ends (FE single zones are 1.5–2.3° shorter than theory); at
+        most one mesh cycle, 360°/z1.
     crack : Crack, optional
         A cracked driver tooth (``crack.tooth``): its pair's stiffness is multiplied
         by ``crack_factor`` while it is on the path, and the table spans a whole
@@ -358,15 +448,15 @@ def standin_stiffness(
     extrapolate : {"error", "linear"}
     """
     geom = pair_geometry_args(pair)
-    offsets = (
-        np.linspace(0.0, 2e-3, 21)
-        if offsets is None
-        else v.finite_array("offsets", offsets, ndim=1)
-    )
+    offsets = np.linspace(0.0, 2e-3, 21) if offsets is None else _offsets(offsets)
     n = v.integer("samples_per_cycle", samples_per_cycle, lo=8, hi=100_000)
     level = v.positive("level", level)
     rho = v.positive("bending_ratio", bending_ratio)
-    ramp = math.radians(v.positive("ramp_deg", ramp_deg))
+    # A ramp is a handover: wider than a mesh cycle it spreads every pair's entry over
+    # the whole cycle (no single/double zones left), and the engine sums every tooth
+    # within a ramp of each sample, so a huge ramp would run for ever.
+    cycle_deg = 360.0 / pair.driver.teeth
+    ramp = math.radians(v.real("ramp_deg", v.positive("ramp_deg", ramp_deg), hi=cycle_deg))
     factor = v.real("crack_factor", crack_factor, lo=0.0, hi=1.0, lo_open=True)
     v.choice("extrapolate", extrapolate, _EXTRAPOLATE)
     tooth = None
@@ -426,11 +516,10 @@ def mesh_stiffness_table(
 
     pair_geometry_args(pair)  # an external pair
     v.choice("method", method, ("analytic", "fe"))
-    offsets = (
-        np.linspace(0.0, 2e-3, 21)
-        if offsets is None
-        else v.finite_array("offsets", offsets, ndim=1)
-    )
+    offsets = np.linspace(0.0, 2e-3, 21) if offsets is None else _offsets(offsets)
+    for name, crack in (("driver_crack", driver_crack), ("driven_crack", driven_crack)):
+        if crack is not None and not isinstance(crack, Crack):
+            raise InputError(f"{name} = {v._short(crack)}: must be None or an oxgear.Crack")
     default_n = 36 if method == "fe" else 360
     n = v.integer(
         "positions_per_cycle",
@@ -438,9 +527,12 @@ def mesh_stiffness_table(
         lo=8,
         hi=100_000,
     )
-    cycles = pair.driver.teeth if (driver_crack or driven_crack) else 1
+    cycles = pair.driver.teeth if (driver_crack is not None or driven_crack is not None) else 1
     d0 = design_center_distance(pair)
-    pairs = [GearPair(pair.driver, pair.driven, center_distance=d0 + float(dd)) for dd in offsets]
+    pairs = []
+    for k, dd in enumerate(offsets):
+        with _at_offset(k, dd, d0):
+            pairs.append(GearPair(pair.driver, pair.driven, center_distance=d0 + float(dd)))
     if method == "fe":
         torque = v.positive("torque", torque)
         angles = (cycles * pair.mesh_cycle) * np.arange(n * cycles) / (n * cycles)
@@ -453,24 +545,30 @@ def mesh_stiffness_table(
         model = fe_model(
             pairs[int(np.argmin(offsets))], angles, driver_crack, driven_crack, **fe_opts
         )
-        curves = [
-            _fe_sweep(model, p, torque, angles, cycles, driver_crack, driven_crack, progress)
-            for p in pairs
-        ]
+        curves = []
+        for k, p in enumerate(pairs):
+            with _at_offset(k, offsets[k], d0):
+                curves.append(
+                    _fe_sweep(
+                        model, p, torque, angles, cycles, driver_crack, driven_crack, progress
+                    )
+                )
     else:
-        curves = [
-            mesh_stiffness(
-                p,
-                torque=torque,
-                positions=n * cycles,
-                cycles=cycles,
-                driver_crack=driver_crack,
-                driven_crack=driven_crack,
-                method=method,
-                **options,
-            )
-            for p in pairs
-        ]
+        curves = []
+        for k, p in enumerate(pairs):
+            with _at_offset(k, offsets[k], d0):
+                curves.append(
+                    mesh_stiffness(
+                        p,
+                        torque=torque,
+                        positions=n * cycles,
+                        cycles=cycles,
+                        driver_crack=driver_crack,
+                        driven_crack=driven_crack,
+                        method=method,
+                        **options,
+                    )
+                )
     table = StiffnessTable.from_curves(
         curves, offsets, pair, period=cycles * pair.mesh_cycle, interpolation=interpolation
     )

@@ -148,8 +148,11 @@ impl PlanetarySystem {
                 next[k] = sol[i];
             }
             let change = (self.carrier_angle_on_ring(&next) - self.carrier_angle_on_ring(&u)).abs();
+            // The look-up angle comes from absolute rotations r·θ: far from angle 0 its
+            // round-off (a few ε·|θ|) is the finest change the iteration can resolve.
+            let floor = 64.0 * f64::EPSILON * self.carrier_angle_on_ring(&next).abs();
             u = next;
-            if passes > 1 && change <= 1e-3 * self.options.angle_tol {
+            if passes > 1 && change <= 1e-3 * self.options.angle_tol + floor {
                 break Ok(());
             }
             if passes >= max_passes {
@@ -175,7 +178,15 @@ impl PlanetarySystem {
             CarrierFrame::Solution => 1e-6,
             CarrierFrame::Nominal { .. } => 1e-3,
         };
-        if reaction > tol * scale {
+        // The residual is a sum of terms as large as K·u, and u holds the absolute
+        // rotations r·θ: far from angle 0 (or with a small torque) its round-off alone
+        // exceeds tol·scale. Accept what round-off explains (100 ε × the terms' size).
+        let terms: f64 = (0..u.len())
+            .map(|j| (ops.k[(uc, j)] * u[j]).abs() + (ops.c[(uc, j)] * v[j]).abs())
+            .sum::<f64>()
+            + ops.f[uc].abs();
+        let roundoff = 100.0 * f64::EPSILON * terms * rc.abs();
+        if reaction > tol * scale + roundoff {
             return Err(DynError::Numerical(format!(
                 "no equilibrium: the carrier would need a reaction torque of {reaction:.6e} N·m \
                  (input {tin} N·m × {:.6} against the load)",
