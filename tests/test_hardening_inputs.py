@@ -153,3 +153,18 @@ def test_a_carrier_speed_whose_terms_overflow_is_refused():
     assert np.all(np.isfinite(lumped.modes(carrier_speed=100.0).frequencies_hz))
     with pytest.raises(ox.InputError, match=r"carrier_speed = 1e\+300: .* overflow"):
         lumped.modes(carrier_speed=1e300)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda t: ox.mesh_stiffness(ox.thesis.spur_pair_type1(), torque=t, method="analytic"),
+        lambda t: ox.planetary_stiffness(ox.thesis.planetary_set(), torque=t, positions=1),
+        lambda t: ox.iso6336.mesh_stiffness(ox.thesis.spur_pair_type1(), torque=t),
+    ],
+)
+def test_a_torque_beyond_any_gear_drive_is_refused_up_front(call):
+    # 2**63 N·m once reached the FE contact solver, which reported a non-settling
+    # patch instead of naming the torque.
+    with pytest.raises(ox.InputError, match=r"^torque = .*must be <= 1000000000"):
+        call(2.0**63)

@@ -50,6 +50,21 @@ def optional_positive(name: str, value) -> float | None:
     return None if value is None else positive(name, value)
 
 
+#: Largest |torque| (N·m) any model takes: 100 times the largest gear drives built
+#: (~1e7 N·m, ship and wind-turbine gearboxes). Beyond it the static deflections leave
+#: any tooth geometry and the contact iteration has nothing to converge to.
+MAX_TORQUE = 1e9
+
+
+def torque(name: str, value, *, signed: bool = False) -> float:
+    """A torque (N·m): > 0 (or, ``signed``, any sign) and at most :data:`MAX_TORQUE` in
+    magnitude."""
+    if signed:
+        return real(name, value, lo=-MAX_TORQUE, hi=MAX_TORQUE)
+    t = positive(name, value)
+    return real(name, t, hi=MAX_TORQUE)
+
+
 #: Largest integer any count or index of the API takes when the caller sets no
 #: tighter bound: it still fits the engine's 32-bit tooth and index types and NumPy's
 #: default integer, so a huge Python int is refused here, not as an OverflowError.

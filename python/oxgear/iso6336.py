@@ -29,7 +29,7 @@ def details(pair: GearPair, torque: float | None = None) -> dict:
     _check_pair(pair)
     line_load = None
     if torque is not None:
-        torque = v.positive("torque", torque)
+        torque = v.torque("torque", torque)
         b = min(pair.driver.face_width, pair.driven.face_width)
         line_load = torque / pair.driver.pitch_radius / b
     return _oxgear.iso6336_stiffness(pair._core, _materials(pair), line_load)

@@ -250,7 +250,7 @@ def _set_model(
     """The engine model and the validated arguments (see planetary_stiffness)."""
     if not isinstance(ps, PlanetarySet):
         raise InputError(f"ps = {ps!r}: must be an oxgear.PlanetarySet")
-    torque = v.positive("torque", torque)
+    torque = v.torque("torque", torque)
     n_pos = v.integer("positions", positions, lo=1, hi=10_000_000)
     cycles = v.positive("cycles", cycles)
     v.choice("subsystem", subsystem, SUBSYSTEMS)

@@ -502,7 +502,7 @@ def mesh_stiffness(
         position and what to change).
     """
     _check_pair(pair)
-    torque = v.positive("torque", torque)
+    torque = v.torque("torque", torque)
     positions = v.integer("positions", positions, lo=1, hi=10_000_000)
     cycles = v.positive("cycles", cycles)
     method = v.choice("method", method, tuple(METHODS))
@@ -515,7 +515,7 @@ def kiekbusch_stiffness(pair: GearPair, torque: float = 100.0) -> dict:
     external pairs. A rough third estimate: the thesis prints it without units and
     with a garbled body term; see ``gear_fe::analytic::kiekbusch`` for the reading."""
     _check_pair(pair)
-    return _oxgear.kiekbusch_stiffness(pair._core, _materials(pair), v.positive("torque", torque))
+    return _oxgear.kiekbusch_stiffness(pair._core, _materials(pair), v.torque("torque", torque))
 
 
 def tooth_compliance(pair: GearPair, s: float = 0.0, k: int = 0) -> dict:

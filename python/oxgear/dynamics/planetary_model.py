@@ -31,10 +31,6 @@ from .tables import StiffnessTable
 __all__ = ["PlanetaryModel"]
 
 _FRAMES = ("carrier", "nominal")
-#: Largest |torque| (N·m) of a static equilibrium: 100 times the largest gear drives
-#: built (~1e7 N·m, ship and wind-turbine gearboxes). Beyond it the static deflections
-#: leave any tooth geometry and the contact iteration has nothing to converge to.
-MAX_TORQUE = 1e9
 #: Drive line of thesis Chapter 4 / Appendix C (Chapter 6 prints none).
 DRIVE_LINE = {
     "motor_inertia": 0.07,
@@ -458,11 +454,11 @@ class PlanetaryModel:
     def static_equilibrium(self, angle: float = 0.0, torque: float | None = None) -> dict:
         """Static deflections with ``torque`` (default the input torque) on the motor,
         (1 + Zr/Zs)·torque on the load, carrier at ``angle`` (rad); keys as
-        :meth:`steady_state`. ``|torque|`` is at most :data:`MAX_TORQUE`."""
+        :meth:`steady_state`. ``|torque|`` is at most :data:`oxgear._validate.MAX_TORQUE`."""
         t = (
             self.parameters["input_torque"]
             if torque is None
-            else v.real("torque", torque, lo=-MAX_TORQUE, hi=MAX_TORQUE)
+            else v.torque("torque", torque, signed=True)
         )
         angle = _checks.angle("angle", angle, _checks.MAX_CARRIER_ANGLE)
         try:

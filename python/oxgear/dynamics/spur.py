@@ -26,9 +26,6 @@ from .tables import (
 
 __all__ = ["SpurPair"]
 
-#: Largest |torque| (N·m) of a static equilibrium: 100 times the largest gear drives
-#: built (~1e7 N·m); beyond it the deflections leave any tooth geometry.
-MAX_TORQUE = 1e9
 #: Largest constant mesh stiffness (N·m/rad): 4e9 times the thesis's 2.5e5. The rigid
 #: rotation of the drive line is a null vector of K only to round-off, ε·k_mesh; with
 #: the shafts' 500 N·m/rad that round-off swamps the shafts from ~1e19 on (the
@@ -253,11 +250,11 @@ class SpurPair:
     def static_equilibrium(self, angle: float = 0.0, torque: float | None = None) -> dict:
         """Static deflections under ``torque`` (default the input torque) on the motor,
         balanced by the load: mesh force torque/rp, bearing reactions ∓torque/rp.
-        ``|torque|`` is at most :data:`MAX_TORQUE`."""
+        ``|torque|`` is at most :data:`oxgear._validate.MAX_TORQUE`."""
         torque = (
             self.parameters["input_torque"]
             if torque is None
-            else v.real("torque", torque, lo=-MAX_TORQUE, hi=MAX_TORQUE)
+            else v.torque("torque", torque, signed=True)
         )
         angle = _checks.angle("angle", angle)
         try:
