@@ -2488,6 +2488,9 @@ def _summarise(records: list[dict], baselines: dict, seed: int, seconds: float) 
         "oxgear_error_unnamed": sum(
             1 for r in records if r["outcome"] == "oxgear_error" and not r.get("named")
         ),
+        "error_classes": dict(
+            Counter(r["type"] for r in records if r["outcome"] == "oxgear_error").most_common()
+        ),
         "baseline_failures": bad_baselines,
         "unavailable": sorted(n for n, r in baselines.items() if r.get("outcome") == "unavailable"),
         "per_entry": {n: dict(c) for n, c in sorted(per_entry.items())},
@@ -2622,6 +2625,11 @@ def format_summary(s: dict) -> str:
         + ", ".join(f"{k} {v}" for k, v in s["outcomes"].items())
         + f"  (oxgear errors not naming the parameter: {s['oxgear_error_unnamed']})",
     ]
+    if s.get("error_classes"):
+        lines.append(
+            "oxgear errors by class: "
+            + ", ".join(f"{k} {v}" for k, v in s["error_classes"].items())
+        )
     if s["baseline_failures"]:
         lines.append(f"BASELINE FAILURES: {json.dumps(s['baseline_failures'])}")
     if s["unavailable"]:

@@ -228,7 +228,7 @@ class PlanetaryModel:
                 'carrier_speed: the "carrier" frame takes the speed from the solution; a '
                 'constant frame speed needs frame="nominal"'
             )
-        tin = v.real("input_torque", input_torque)
+        tin = v.torque("input_torque", input_torque, signed=True)
         zeta = v.real("mesh_damping_ratio", mesh_damping_ratio, lo=0.0)
         gamma_rs = v.real("ring_sun_phase", ring_sun_phase, lo=0.0, hi=1.0, hi_open=True)
         # Planet 1 on the frame's x axis: the fixed frame's X axis is then planet 1's

@@ -200,7 +200,7 @@ def set_curves(
     per = v.integer("positions_per_cycle", positions_per_cycle, lo=8, hi=100_000)
     # The analytic curves do not depend on the torque (linear model); it only has to
     # be positive.
-    torque = max(abs(v.real("input_torque", input_torque)), 1.0) / n
+    torque = max(abs(v.torque("input_torque", input_torque, signed=True)), 1.0) / n
     sp, pr = ps.sun_planet, ps.planet_ring
     zs, zp, zr = ps.sun.teeth, ps.planet.teeth, ps.ring.teeth
     healthy_s = _analytic(sp, 1, per, torque)

@@ -170,7 +170,7 @@ class SpurPair:
             "pinion_torsional_damping": qs[0],
             "gear_torsional_damping": qs[1],
             "mesh_damping_ratio": v.real("mesh_damping_ratio", mesh_damping_ratio, lo=0.0),
-            "input_torque": v.real("input_torque", input_torque),
+            "input_torque": v.torque("input_torque", input_torque, signed=True),
             "load_coef": v.real("load_coef", load_coef, lo=0.0),
         }
         v.choice("mesh_damping", mesh_damping, ("standard", "thesis_code"))
