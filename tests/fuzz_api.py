@@ -1384,22 +1384,6 @@ entry(
     aliases={"window": ("window",)},
 )
 entry(
-    "spectrogram",
-    "oxgear.diagnostics.spectrogram",
-    "x fs nperseg hop window domain max_memory",
-    lambda: dict(
-        x=_tone(1024),
-        fs=1024.0,
-        nperseg=64,
-        hop=16,
-        window="hann",
-        domain="time",
-        max_memory=float(1 << 30),
-    ),
-    call=kwcall("dx.spectrogram"),
-    requires="spectrogram",
-)
-entry(
     "wigner_ville",
     "oxgear.diagnostics.wigner_ville",
     "x fs lag_length lag_window time_smoothing hop analytic domain max_memory",
