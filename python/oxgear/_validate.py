@@ -23,7 +23,7 @@ def real(
 ) -> float:
     """A finite real number within [lo, hi] (open ends on request)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(f"{name} = {_short(value)}: must be a real number")
+        raise InputError(f"{name} = {describe(value)}: must be a real number")
     v = float(value)
     if not math.isfinite(v):
         raise InputError(f"{name} = {v}: must be finite")
@@ -75,7 +75,7 @@ def integer(name: str, value, *, lo: int | None = None, hi: int | None = None) -
     """An integer (Python or NumPy; a float with an integral value is refused) in
     [lo, hi]; ``hi`` defaults to :data:`MAX_INT`."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise InputError(f"{name} = {_short(value)}: must be an integer")
+        raise InputError(f"{name} = {describe(value)}: must be an integer")
     v = int(value)
     hi = MAX_INT if hi is None else hi
     if lo is not None and v < lo:
@@ -90,7 +90,7 @@ def choice(name: str, value, options: tuple[str, ...]) -> str:
     refused, not compared element-wise)."""
     if not isinstance(value, str) or value not in options:
         raise InputError(
-            f"{name} = {_short(value)}: must be one of {', '.join(map(repr, options))}"
+            f"{name} = {describe(value)}: must be one of {', '.join(map(repr, options))}"
         )
     return value
 
@@ -112,9 +112,11 @@ def finite_array(name: str, value, *, ndim: int | None = None, dtype=float) -> n
     return a
 
 
-def _short(value, limit: int = 80) -> str:
-    """repr of a value, cut to ``limit`` characters (an array or a long string passed
-    by mistake must not fill the message)."""
+def describe(value, limit: int = 80) -> str:
+    """A value for a message: an array by its shape, anything else by its repr cut to
+    ``limit`` characters (a value passed by mistake must not fill the message)."""
+    if isinstance(value, np.ndarray):
+        return f"an array of shape {value.shape}"
     r = repr(value)
     return r if len(r) <= limit else r[: limit - 3] + "..."
 
@@ -123,5 +125,5 @@ def flag(name: str, value) -> bool:
     """True or False (a Python or NumPy bool): a number, a string or an array is
     refused rather than read for its truth value."""
     if not isinstance(value, (bool, np.bool_)):
-        raise InputError(f"{name} = {_short(value)}: must be True or False")
+        raise InputError(f"{name} = {describe(value)}: must be True or False")
     return bool(value)

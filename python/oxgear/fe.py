@@ -246,7 +246,7 @@ class GearMesh:
             )
         mat = self.gear.material if material is None else material
         if not isinstance(mat, Material):
-            raise InputError(f"material = {v._short(mat)}: must be an oxgear.Material")
+            raise InputError(f"material = {v.describe(mat)}: must be an oxgear.Material")
         # Thickness range: from a micrometre (thinner is no gear) to 10 m (no gear face
         # is wider); a thickness of 1e300 m overflows the stiffness matrix.
         t = (

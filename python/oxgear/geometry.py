@@ -621,7 +621,7 @@ class PlanetarySet:
                 raise
             # The angles the caller gave are what cannot be assembled: say so.
             raise AssemblyError(
-                f"planet_angles_deg = {v._short([float(f'{a:.6g}') for a in angles])}: {e}"
+                f"planet_angles_deg = {v.describe([float(f'{a:.6g}') for a in angles])}: {e}"
             ) from None
         self.sun_planet = GearPair._from_core(sun, planet, self._core.sun_planet)
         self.planet_ring = GearPair._from_core(planet, ring, self._core.planet_ring)

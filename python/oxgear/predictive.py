@@ -109,7 +109,7 @@ def branch_stiffness(
     broadcast."""
     v.choice("view", view, VIEWS)
     if not isinstance(ratios, Ratios):
-        raise InputError(f"ratios = {v._short(ratios)}: must be an oxgear.predictive.Ratios")
+        raise InputError(f"ratios = {v.describe(ratios)}: must be an oxgear.predictive.Ratios")
     ksp = _positive_array("k_sun_planet", k_sun_planet)
     krp = _positive_array("k_ring_planet", k_ring_planet)
     kc = v.positive("k_carrier", k_carrier)

@@ -59,7 +59,7 @@ def positive_orders(name: str, orders, nyquist: float, resolution: float) -> np.
     if is_bool or (
         isinstance(orders, list | tuple) and any(isinstance(o, bool | np.bool_) for o in orders)
     ):
-        raise InputError(f"{name} = {describe(orders)}: must be orders (numbers), not bool")
+        raise InputError(f"{name} = {v.describe(orders)}: must be orders (numbers), not bool")
     o = np.atleast_1d(v.finite_array(name, orders))
     if o.ndim != 1 or o.size == 0:
         raise InputError(f"{name} = {orders!r}: must be a non-empty list of orders")
@@ -90,32 +90,12 @@ def memory(what: str, estimate_bytes: float, limit_bytes, advice: str = _MEMORY_
         )
 
 
-def describe(value) -> str:
-    """A short description of a value for a message (an array by its shape, not its
-    elements; a long repr cut)."""
-    if isinstance(value, np.ndarray):
-        return f"an array of shape {value.shape}"
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def choice(name: str, value, options: tuple[str, ...]) -> str:
-    """One of ``options``; anything but a string (an array, None) is refused before
-    the comparison, which numpy would otherwise turn into an ambiguous truth value."""
-    if not isinstance(value, str):
-        raise InputError(
-            f"{name} = {describe(value)}: must be one of {', '.join(map(repr, options))}"
-        )
-    return v.choice(name, value, options)
-
-
 def flag(name: str, value) -> bool:
-    """A bool (NumPy's too, or the integers 0 and 1)."""
-    if isinstance(value, bool | np.bool_):
+    """A bool (:func:`oxgear._validate.flag`), or the integers 0 and 1, which callers
+    of the diagnostics passed before their flags were checked."""
+    if isinstance(value, numbers.Integral) and not isinstance(value, bool) and value in (0, 1):
         return bool(value)
-    if isinstance(value, numbers.Integral) and int(value) in (0, 1):
-        return bool(value)
-    raise InputError(f"{name} = {describe(value)}: must be True or False")
+    return v.flag(name, value)
 
 
 def count(name: str, value, *, lo: int, hi: int | None = None) -> int:
@@ -155,7 +135,7 @@ def window(name: str, spec, n: int, *, fftbins: bool = True) -> np.ndarray:
         isinstance(spec, numbers.Real) and not isinstance(spec, bool)
     ):
         raise InputError(
-            f"{name} = {describe(spec)}: must be a scipy.signal.get_window name, a "
+            f"{name} = {v.describe(spec)}: must be a scipy.signal.get_window name, a "
             f"(name, parameter...) tuple or a Kaiser beta"
         )
     try:
@@ -163,11 +143,11 @@ def window(name: str, spec, n: int, *, fftbins: bool = True) -> np.ndarray:
             w = get_window(spec, n, fftbins=fftbins)
     except (ValueError, TypeError, OverflowError) as e:
         raise InputError(
-            f"{name} = {describe(spec)}: refused by scipy.signal.get_window ({e})"
+            f"{name} = {v.describe(spec)}: refused by scipy.signal.get_window ({e})"
         ) from None
     if not (np.all(np.isfinite(w)) and w.sum() > 0):
         raise InputError(
-            f"{name} = {describe(spec)}: gives a window of {n} samples that is not finite "
+            f"{name} = {v.describe(spec)}: gives a window of {n} samples that is not finite "
             f"with a positive sum (check its parameter)"
         )
     return w

@@ -120,7 +120,7 @@ def demodulate(
     >>> bool(np.allclose(pm, 0.3 * np.sin(2 * th), atol=1e-6))
     True
     """
-    detrend = c.choice("detrend", detrend, DETRENDS)
+    detrend = v.choice("detrend", detrend, DETRENDS)
     # The phase does not depend on the record's scale: the scaled band gives it.
     z, e = _scaled_band(ta, center_order, bandwidth_orders, revolutions)
     # The unwrapped phase as the running sum of sample-to-sample increments: exact

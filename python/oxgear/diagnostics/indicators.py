@@ -292,7 +292,7 @@ def gear_condition_metrics(
     x, r = ob.record("ta", ta, revolutions)
     for name, state in (("na4_state", na4_state), ("nb4_state", nb4_state)):
         if state is not None and not isinstance(state, NA4State):
-            raise InputError(f"{name} = {c.describe(state)}: must be an NA4State or None")
+            raise InputError(f"{name} = {v.describe(state)}: must be an NA4State or None")
     v.positive("sideband_spacing", sideband_spacing)
     out = {
         "rms": rms(x),

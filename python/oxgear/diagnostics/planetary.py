@@ -111,7 +111,7 @@ class Separation(Result):
 def _window(window, window_teeth, tukey_alpha, spt: int, size: int) -> tuple[str, np.ndarray]:
     """The pass window: its kind and its weights over ``window_teeth`` tooth steps
     (at most ``size`` samples, the record's length)."""
-    kind = c.choice("window", window, WINDOWS)
+    kind = v.choice("window", window, WINDOWS)
     teeth = v.positive("window_teeth", window_teeth)
     if teeth * spt > size:
         # A window longer than the record has no complete pass (and would be allocated).
@@ -342,7 +342,7 @@ def virtual_transducer_average(
 def _teeth(teeth) -> PlanetaryTeeth:
     if not isinstance(teeth, PlanetaryTeeth):
         raise InputError(
-            f"teeth = {c.describe(teeth)}: must be a PlanetaryTeeth "
+            f"teeth = {v.describe(teeth)}: must be a PlanetaryTeeth "
             f"(PlanetaryTeeth.from_set(planetary_set) or PlanetaryTeeth.equally_spaced)"
         )
     return teeth
@@ -358,7 +358,7 @@ def _tooth_positions(positions, n_records: int) -> np.ndarray:
     if not ok:
         raise InputError(
             f"ring_tooth_positions: needs one integer ring tooth per record "
-            f"({n_records}, the rows of records), got {c.describe(positions)}"
+            f"({n_records}, the rows of records), got {v.describe(positions)}"
         )
     return pos
 
@@ -400,14 +400,14 @@ def fault_orders(
     >>> [round(float(f), 2) for f in dx.fault_orders(o, "sun", mesh_harmonics=[2], num_sidebands=1)]
     [183.86, 198.0, 212.14]
     """
-    member = c.choice("member", member, ("sun", "planet", "ring"))
+    member = v.choice("member", member, ("sun", "planet", "ring"))
     f_fault, mesh, carrier = _characteristic(orders, member)
     ns = c.count("num_sidebands", num_sidebands, lo=0)
     nc = c.count("carrier_sidebands", carrier_sidebands, lo=0)
     m = np.atleast_1d(v.finite_array("mesh_harmonics", mesh_harmonics))
     if m.ndim != 1 or m.size == 0 or np.any(m <= 0):
         raise InputError(
-            f"mesh_harmonics = {c.describe(mesh_harmonics)}: must be a non-empty list of "
+            f"mesh_harmonics = {v.describe(mesh_harmonics)}: must be a non-empty list of "
             f"positive harmonic numbers"
         )
     c.memory(
@@ -424,7 +424,7 @@ def fault_orders(
         ).ravel()
     if not np.all(np.isfinite(grid)):
         raise InputError(
-            f"mesh_harmonics = {c.describe(mesh_harmonics)}: the fault orders exceed the "
+            f"mesh_harmonics = {v.describe(mesh_harmonics)}: the fault orders exceed the "
             f"float range (harmonic {m.max():.6g} of mesh order {mesh:.6g})"
         )
     pos = grid[grid > 0]
@@ -439,7 +439,7 @@ def _characteristic(orders, member: str) -> tuple[float, float, float]:
     names = (f"{member}_fault", "mesh", "carrier")
     if not all(hasattr(orders, a) for a in names):
         raise InputError(
-            f"orders = {c.describe(orders)}: must be the CharacteristicOrders of a "
+            f"orders = {v.describe(orders)}: must be the CharacteristicOrders of a "
             f"planetary set (PlanetarySet.orders()), with {', '.join(names)}"
         )
     return tuple(v.real(f"orders.{a}", getattr(orders, a)) for a in names)

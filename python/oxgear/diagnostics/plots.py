@@ -22,13 +22,13 @@ def _axes(ax, figsize):
         from matplotlib.axes import Axes
 
         if not isinstance(ax, Axes):
-            raise InputError(f"ax = {c.describe(ax)}: must be a matplotlib Axes or None")
+            raise InputError(f"ax = {v.describe(ax)}: must be a matplotlib Axes or None")
     return _new_or_given_axes(ax, figsize=figsize)
 
 
 def _result(name: str, value, cls):
     if not isinstance(value, cls):
-        raise InputError(f"{name} = {c.describe(value)}: must be a {cls.__name__}")
+        raise InputError(f"{name} = {v.describe(value)}: must be a {cls.__name__}")
     return value
 
 
@@ -40,7 +40,7 @@ def plot_angle_record(ta, revolutions: int = 1, ax=None, *, label=None, **kwargs
 def _plot_record(name, ta, revolutions, ax, label, **kwargs):
     x, r = ob.record(name, ta, revolutions)
     if label is not None and not isinstance(label, str | numbers.Number):
-        raise InputError(f"label = {c.describe(label)}: must be a string or None")
+        raise InputError(f"label = {v.describe(label)}: must be a string or None")
     ax = _axes(ax, figsize=(7.0, 3.0))
     ax.plot(360.0 * r * np.arange(x.size) / x.size, x, label=label, **kwargs)
     ax.set_xlabel("shaft angle (°)")

@@ -64,7 +64,7 @@ def order_spectrum(
     (10.0, 2.0)
     """
     x, r = ob.record("ta", ta, revolutions)
-    scale = c.choice("scale", scale, SCALES)
+    scale = v.choice("scale", scale, SCALES)
     db = c.flag("db", db)
     ref = v.positive("reference", reference)
     # The spectrum of the record scaled (exactly) to a peak of 1, so the FFT cannot

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import _validate as v
 from ..errors import InputError
 from . import _checks as c
 from . import indicators as ind
@@ -100,7 +101,7 @@ def statistics_table(
     """
     if not isinstance(signals, Mapping) or not signals:
         raise InputError(
-            f"signals = {c.describe(signals)}: needs a mapping of at least one named signal"
+            f"signals = {v.describe(signals)}: needs a mapping of at least one named signal"
         )
     specs = [_row(r) for r in _rows(rows)]
     columns = {}
@@ -124,7 +125,7 @@ def _rows(rows) -> Sequence:
         return tuple(STATISTICS)
     if not is_list:
         raise InputError(
-            f"rows = {c.describe(rows)}: must be a non-empty list of statistic names or "
+            f"rows = {v.describe(rows)}: must be a non-empty list of statistic names or "
             f"(name, callable) pairs"
         )
     return rows
@@ -134,12 +135,12 @@ def _row(r) -> tuple[str, Callable]:
     """A row spec: a known statistic's name, or a (name, callable) pair."""
     if isinstance(r, tuple):
         if len(r) != 2 or not isinstance(r[0], str) or not callable(r[1]):
-            raise InputError(f"rows: {c.describe(r)} is not a (name, callable) pair")
+            raise InputError(f"rows: {v.describe(r)} is not a (name, callable) pair")
         return r
     if isinstance(r, str) and r in STATISTICS:
         return r, STATISTICS[r]
     if isinstance(r, str) and r in _EXTRA:
         return r, getattr(ind, r)
     raise InputError(
-        f"rows: unknown statistic {c.describe(r)}; known: {', '.join([*STATISTICS, *_EXTRA])}"
+        f"rows: unknown statistic {v.describe(r)}; known: {', '.join([*STATISTICS, *_EXTRA])}"
     )

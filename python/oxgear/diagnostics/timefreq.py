@@ -60,7 +60,7 @@ class TimeFrequency(Result):
 def _common(x, fs, domain, max_memory):
     x = c.signal("x", x, min_length=4)
     fs = c.sampling_rate("fs", fs, x.size)
-    domain = c.choice("domain", domain, DOMAINS)
+    domain = v.choice("domain", domain, DOMAINS)
     v.positive("max_memory", max_memory)
     return x, fs, domain
 
@@ -274,7 +274,7 @@ def wigner_ville(
     norm = 2 * h.sum() - h[0] - (h[-1] if L % 2 == 0 else 0.0)
     if not norm > 0:
         raise InputError(
-            f"lag_window = {c.describe(lag_window)}: its weights over the lags sum to "
+            f"lag_window = {v.describe(lag_window)}: its weights over the lags sum to "
             f"{norm:.6g}, must be > 0"
         )
     pad = m_half + half_t

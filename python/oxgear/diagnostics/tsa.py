@@ -16,6 +16,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy import fft as sfft
 
+from .. import _validate as v
 from . import _checks as c
 from .ordertrack import ANGLE_MODELS, _plan, _resample, _samples_per_segment
 
@@ -113,9 +114,9 @@ def tsa(
     fs = c.sampling_rate("fs", fs, x.size)
     ppr = c.count("pulses_per_rotation", pulses_per_rotation, lo=1)
     nr = c.count("num_rotations", num_rotations, lo=1)
-    method = c.choice("method", method, TSA_METHODS)
+    method = v.choice("method", method, TSA_METHODS)
     factor = c.count("resample_factor", resample_factor, lo=1)
-    angle_model = c.choice("angle_model", angle_model, ANGLE_MODELS)
+    angle_model = v.choice("angle_model", angle_model, ANGLE_MODELS)
     t0 = c.time_origin(t0, fs)
     plan = _plan(x.size, fs, t0, pulse_times, ppr, nr, max_memory)
     # The "fft" method holds one segment's spectra at a time, the others every row.

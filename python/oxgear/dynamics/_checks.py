@@ -74,13 +74,6 @@ def state(name: str, value) -> np.ndarray:
     return a
 
 
-def flag(name: str, value) -> bool:
-    """True or False (a Python or NumPy bool; no truthiness of other objects)."""
-    if not isinstance(value, (bool, np.bool_)):
-        raise InputError(f"{name} = {v._short(value)}: must be True or False")
-    return bool(value)
-
-
 def names(name: str, value) -> list[str]:
     """A sequence of quantity names (a single string counts as one name)."""
     if isinstance(value, str):
@@ -88,5 +81,5 @@ def names(name: str, value) -> list[str]:
     if isinstance(value, (list, tuple)) and value and all(isinstance(q, str) for q in value):
         return list(value)
     raise InputError(
-        f"{name} = {v._short(value)}: must be a name or a non-empty sequence of names (str)"
+        f"{name} = {v.describe(value)}: must be a name or a non-empty sequence of names (str)"
     )

@@ -533,7 +533,7 @@ class PlanetaryModel:
         the carrier).
         """
         w = v.real("carrier_speed", carrier_speed, lo=0.0)
-        hold_load = _checks.flag("hold_load", hold_load)
+        hold_load = v.flag("hold_load", hold_load)
         mats = self._core.modal_matrices()
         labels = list(self.dof_labels)
         keep = np.arange(len(labels))

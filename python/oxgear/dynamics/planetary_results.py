@@ -114,7 +114,7 @@ class PlanetaryResponse(Result):
         ):
             d = getattr(self, name)
             if not isinstance(d, dict) or any(k not in d for k in keys):
-                raise InputError(f"{name} = {v._short(d)}: needs the keys {list(keys)}")
+                raise InputError(f"{name} = {v.describe(d)}: needs the keys {list(keys)}")
             for k in keys:
                 v.positive(f"{name}[{k!r}]", d[k])
         v.choice("frame", self.frame, ("carrier", "nominal"))
@@ -184,7 +184,7 @@ class PlanetaryResponse(Result):
         (X, Y) = Rᵀ(Φ)(x, y), R = [[cos Φ, sin Φ], [−sin Φ, cos Φ]]."""
         if not isinstance(body, str):
             raise InputError(
-                f"body = {v._short(body)}: must be 'sun', 'ring', 'carrier' or 'planet<n>'"
+                f"body = {v.describe(body)}: must be 'sun', 'ring', 'carrier' or 'planet<n>'"
             )
         if body.startswith("planet"):
             k = int(body[6:]) - 1 if body[6:].isdigit() else -1

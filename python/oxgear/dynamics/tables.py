@@ -186,11 +186,11 @@ class StiffnessTable(Result):
             or not isinstance(curves, (list, tuple))
         ):
             raise InputError(
-                f"curves = {v._short(curves)}: must be a list of curves (objects with .angle "
+                f"curves = {v.describe(curves)}: must be a list of curves (objects with .angle "
                 "and .torsional, e.g. oxgear.MeshStiffness), one per offset"
             )
         if pair is not None and not isinstance(pair, GearPair):
-            raise InputError(f"pair = {v._short(pair)}: must be None or an oxgear.GearPair")
+            raise InputError(f"pair = {v.describe(pair)}: must be None or an oxgear.GearPair")
         curves = list(curves)
         offsets = v.finite_array("offsets", offsets, ndim=1)
         if len(curves) != offsets.size or not curves:
@@ -198,7 +198,7 @@ class StiffnessTable(Result):
         for k, c in enumerate(curves):
             if not (hasattr(c, "angle") and hasattr(c, "torsional")):
                 raise InputError(
-                    f"{label(k)} = {v._short(c)}: must be a curve with .angle (rad) and "
+                    f"{label(k)} = {v.describe(c)}: must be a curve with .angle (rad) and "
                     ".torsional (N·m/rad), e.g. an oxgear.MeshStiffness"
                 )
         angle = v.finite_array(f"{label(0)}.angle", curves[0].angle, ndim=1)
@@ -316,7 +316,7 @@ def _infer_period(angle: np.ndarray, pair: GearPair | None) -> float:
         )
     if not isinstance(pair, GearPair):
         raise InputError(
-            f"pair = {v._short(pair)}: must be an oxgear.GearPair (its mesh cycle gives the "
+            f"pair = {v.describe(pair)}: must be an oxgear.GearPair (its mesh cycle gives the "
             "period) or None with period="
         )
     if angle.size < 2:
@@ -349,7 +349,7 @@ def _offsets(value) -> np.ndarray:
     if offsets.size == 0:
         raise InputError("offsets: holds no value; one centre-distance offset (m) at least")
     if np.any(np.diff(offsets) <= 0.0):
-        raise InputError(f"offsets = {v._short(offsets)}: must be strictly increasing (m)")
+        raise InputError(f"offsets = {v.describe(offsets)}: must be strictly increasing (m)")
     if np.abs(offsets).max() > MAX_OFFSET:
         raise InputError(
             f"offsets: {np.abs(offsets).max():.6g} m is beyond ±{MAX_OFFSET:g} m (centre-"
@@ -519,7 +519,7 @@ def mesh_stiffness_table(
     offsets = np.linspace(0.0, 2e-3, 21) if offsets is None else _offsets(offsets)
     for name, crack in (("driver_crack", driver_crack), ("driven_crack", driven_crack)):
         if crack is not None and not isinstance(crack, Crack):
-            raise InputError(f"{name} = {v._short(crack)}: must be None or an oxgear.Crack")
+            raise InputError(f"{name} = {v.describe(crack)}: must be None or an oxgear.Crack")
     default_n = 36 if method == "fe" else 360
     n = v.integer(
         "positions_per_cycle",

@@ -218,12 +218,9 @@ def _checksums(folder: Path, manifest: dict, expected: set[str]) -> dict[str, st
     return files
 
 
-def check_entry(folder: Path, *, checksums: bool = True, subfolders: bool = False) -> dict:
-    """The manifest of a unit folder whose layout and bytes it vouches for.
-
-    ``checksums=False`` accepts a folder written before manifests held SHA-256s (an
-    old output folder); ``subfolders`` allows the nested folders of an output's data/.
-    """
+def _checked_layout(folder: Path, checksums: bool, subfolders: bool) -> tuple[dict, dict]:
+    """The manifest of a unit folder whose layout it vouches for, and its checksums
+    ({} for a folder written before manifests held them, when ``checksums`` is off)."""
     manifest = read_manifest(folder)
     index = _output_files(folder, manifest)
     expected = {VALUES} | {e["file"] for e in index.values() if "file" in e}
@@ -231,9 +228,23 @@ def check_entry(folder: Path, *, checksums: bool = True, subfolders: bool = Fals
     sums = _checksums(folder, manifest, expected)
     if sums is None and checksums:
         raise InputError(f"{folder}: manifest has no checksums (written by an older oxgear)")
-    for name, digest in (sums or {}).items():
+    return manifest, sums or {}
+
+
+def _changed(folder: Path, name: str) -> InputError:
+    return InputError(f"{folder}: {name} changed since it was written (SHA-256 differs)")
+
+
+def check_entry(folder: Path, *, checksums: bool = True, subfolders: bool = False) -> dict:
+    """The manifest of a unit folder whose layout and bytes it vouches for.
+
+    ``checksums=False`` accepts a folder written before manifests held SHA-256s (an
+    old output folder); ``subfolders`` allows the nested folders of an output's data/.
+    """
+    manifest, sums = _checked_layout(folder, checksums, subfolders)
+    for name, digest in sums.items():
         if _sha256(folder / name) != digest:
-            raise InputError(f"{folder}: {name} changed since it was written (SHA-256 differs)")
+            raise _changed(folder, name)
     return manifest
 
 
@@ -277,8 +288,16 @@ def load_outputs(
 
 def copy_outputs(src: Path, dst: Path) -> None:
     """Copies a checked unit folder (its listed files only, as new files: never a link
-    into ``src``, so that editing the copy cannot change the original)."""
-    manifest = check_entry(src)
+    into ``src``, so that editing the copy cannot change the original). Each file is
+    hashed as it is copied, so the copy is verified in the one read it costs."""
+    _, sums = _checked_layout(src, checksums=True, subfolders=False)
     dst.mkdir(parents=True, exist_ok=True)
-    for name in [*manifest["files"], MANIFEST]:
-        shutil.copyfile(src / name, dst / name, follow_symlinks=False)
+    for name, digest in sums.items():
+        h = hashlib.sha256()
+        with open(src / name, "rb") as fin, open(dst / name, "wb") as fout:
+            while chunk := fin.read(1 << 20):
+                h.update(chunk)
+                fout.write(chunk)
+        if h.hexdigest() != digest:
+            raise _changed(src, name)
+    shutil.copyfile(src / MANIFEST, dst / MANIFEST, follow_symlinks=False)
