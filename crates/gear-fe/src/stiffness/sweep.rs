@@ -561,22 +561,21 @@ fn base_radius(pair: &GearPair, hub: Hub) -> f64 {
 /// Driver rotations of `positions` equal steps over `cycles` mesh cycles from the
 /// pitch point, the end excluded.
 pub fn positions(pair: &GearPair, positions: usize, cycles: f64) -> FeResult<Vec<f64>> {
-    if positions == 0 {
-        return Err(FeError::InvalidParameter {
-            param: "positions",
-            value: 0.0,
-            valid: "must be >= 1".into(),
-        });
-    }
-    if !(cycles.is_finite() && cycles > 0.0) {
-        return Err(FeError::InvalidParameter {
+    // The analytic method's positions: the same arithmetic and the same bounds.
+    crate::analytic::mesh_angles(pair, positions, cycles).map_err(|e| match e {
+        crate::StiffnessError::InvalidParameter {
+            param,
+            value,
+            valid,
+        } => FeError::InvalidParameter {
+            param,
+            value,
+            valid,
+        },
+        other => FeError::InvalidParameter {
             param: "cycles",
             value: cycles,
-            valid: "must be a finite number > 0".into(),
-        });
-    }
-    let span = cycles * pair.mesh_cycle();
-    Ok((0..positions)
-        .map(|i| span * i as f64 / positions as f64)
-        .collect())
+            valid: other.to_string(),
+        },
+    })
 }
