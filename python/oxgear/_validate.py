@@ -34,10 +34,10 @@ def real(
     return v
 
 
-def positive(name: str, value) -> float:
-    """A finite real number > 0 whose reciprocal is finite too (a subnormal would make
-    every quantity divided by it overflow: a mass of 5e-324 kg, a step of 1e-320 s)."""
-    v = real(name, value, lo=0.0, lo_open=True)
+def positive(name: str, value, *, hi: float | None = None) -> float:
+    """A finite real number in (0, hi] whose reciprocal is finite too (a subnormal would
+    make every quantity divided by it overflow: a mass of 5e-324 kg, a step of 1e-320 s)."""
+    v = real(name, value, lo=0.0, lo_open=True, hi=hi)
     if v < sys.float_info.min:
         raise InputError(
             f"{name} = {v!r}: must be >= {sys.float_info.min!r} (a subnormal number, whose "
@@ -61,8 +61,7 @@ def torque(name: str, value, *, signed: bool = False) -> float:
     magnitude."""
     if signed:
         return real(name, value, lo=-MAX_TORQUE, hi=MAX_TORQUE)
-    t = positive(name, value)
-    return real(name, t, hi=MAX_TORQUE)
+    return positive(name, value, hi=MAX_TORQUE)
 
 
 #: Largest integer any count or index of the API takes when the caller sets no

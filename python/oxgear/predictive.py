@@ -238,7 +238,7 @@ def square_wave_sensitivity(
 def _coefficient(name: str, value) -> float:
     """A crack coefficient in (0, 1], not subnormal (a stiffness scaled by it would be
     subnormal too, and its compliance overflow)."""
-    return v.real(name, v.positive(name, value), hi=1.0)
+    return v.positive(name, value, hi=1.0)
 
 
 def _single_double(name: str, value) -> tuple[float, float]:

@@ -68,7 +68,7 @@ def default_properties(ps: PlanetarySet, carrier_arm: float = CARRIER_ARM) -> di
     square arm wider than the radius it spans is no arm."""
     if not isinstance(ps, PlanetarySet):
         raise InputError(f"ps = {v.describe(ps)}: must be an oxgear.PlanetarySet")
-    arm = v.real("carrier_arm", v.positive("carrier_arm", carrier_arm), hi=ps.carrier_radius)
+    arm = v.positive("carrier_arm", carrier_arm, hi=ps.carrier_radius)
     sun, planet, ring = ps.sun, ps.planet, ps.ring
     m_s, i_s = _annulus(sun, sun.hub_radius or 0.0, sun.pitch_radius)
     m_p, i_p = _annulus(planet, planet.hub_radius or 0.0, planet.pitch_radius)

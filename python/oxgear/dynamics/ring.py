@@ -97,9 +97,7 @@ class Pins:
     def __post_init__(self):
         n = v.integer("count", self.count, lo=1, hi=10_000)
         if self.stiffness is not None:
-            k = v.real(
-                "stiffness", v.positive("stiffness", self.stiffness), hi=MAX_SUPPORT_STIFFNESS
-            )
+            k = v.positive("stiffness", self.stiffness, hi=MAX_SUPPORT_STIFFNESS)
             object.__setattr__(self, "stiffness", k)
         first = _checks.angle_deg("first_angle_deg", self.first_angle_deg)
         if self.angles_deg is None:

@@ -40,7 +40,7 @@ _LOAD_STEP_LIMIT = 2.0
 
 
 def _inertia(name: str, value) -> float:
-    return v.real(name, v.positive(name, value), hi=MAX_INERTIA)
+    return v.positive(name, value, hi=MAX_INERTIA)
 
 
 def _pair_of(name: str, value, positive: bool) -> tuple[float, float]:
@@ -186,11 +186,7 @@ class SpurPair:
         if mesh_stiffness is None:
             table = standin_stiffness(pair)
         elif isinstance(mesh_stiffness, numbers.Real) and not isinstance(mesh_stiffness, bool):
-            constant = v.real(
-                "mesh_stiffness",
-                v.positive("mesh_stiffness", mesh_stiffness),
-                hi=MAX_MESH_STIFFNESS,
-            )
+            constant = v.positive("mesh_stiffness", mesh_stiffness, hi=MAX_MESH_STIFFNESS)
         else:
             table = StiffnessTable.from_object(mesh_stiffness, pair)
         if table is not None and extrapolate is not None and extrapolate != table.extrapolate:

@@ -456,7 +456,7 @@ def standin_stiffness(
     # the whole cycle (no single/double zones left), and the engine sums every tooth
     # within a ramp of each sample, so a huge ramp would run for ever.
     cycle_deg = 360.0 / pair.driver.teeth
-    ramp = math.radians(v.real("ramp_deg", v.positive("ramp_deg", ramp_deg), hi=cycle_deg))
+    ramp = math.radians(v.positive("ramp_deg", ramp_deg, hi=cycle_deg))
     factor = v.real("crack_factor", crack_factor, lo=0.0, hi=1.0, lo_open=True)
     v.choice("extrapolate", extrapolate, _EXTRAPOLATE)
     tooth = None
